@@ -1,0 +1,90 @@
+"""The `vortexblob` command: argument parsing and exit codes only.
+
+Exit codes: 0 done; 2 bad input; 3 numerical failure; 130 interrupted.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import signal
+import sys
+from pathlib import Path
+
+EXIT_OK, EXIT_INPUT, EXIT_NUMERICAL, EXIT_INTERRUPTED = 0, 2, 3, 130
+
+
+def _parser():
+    parser = argparse.ArgumentParser(prog="vortexblob", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    run = sub.add_parser("run", help="run a case file")
+    run.add_argument("case", help="case file (TOML)")
+    run.add_argument("--out", help="output folder (default runs/<case name>)")
+    run.add_argument("--set", action="append", default=[], metavar="TABLE.KEY=VALUE",
+                     help="override a case key; repeatable")
+    run.add_argument("--resume", action="store_true", help="continue from DIR/checkpoint.npz")
+    run.add_argument("--force", action="store_true",
+                     help="write into a non-empty folder that holds another run")
+    run.add_argument("--quiet", action="store_true", help="no progress bar, warnings only")
+    return parser
+
+
+def _overrides(pairs, source):
+    from .scene import SceneError, parse_value
+
+    out = {}
+    for text in pairs:
+        name, sep, value = text.partition("=")
+        if not sep or not name.strip():
+            raise SceneError(source, "--set", text, "expected table.key=value")
+        out[name.strip()] = parse_value(value.strip())
+    return out
+
+
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
+def cmd_run(args):
+    from . import Simulation, load_case
+
+    scene = load_case(args.case, _overrides(args.set, args.case))
+    out = Path(args.out) if args.out else Path("runs") / scene.name
+    sim = Simulation(scene)
+    progress = not args.quiet and sys.stderr.isatty()
+    summary = sim.run(out=out, progress=progress, resume=args.resume, force=args.force)
+    if not args.quiet:
+        err = summary["error"]
+        line = f"{scene.name}: {summary['steps']} steps, {summary['n_blobs']} blobs, " \
+               f"{summary['wall_seconds']:.1f} s"
+        if err["l2"] is not None:
+            line += f", relative L2 error {err['l2']:.3e}"
+        print(line)
+        print(f"wrote {out}")
+    return EXIT_OK
+
+
+def main(argv=None):
+    args = _parser().parse_args(argv)
+    logging.basicConfig(level=logging.WARNING if getattr(args, "quiet", False) else logging.INFO,
+                        format="%(levelname)s: %(message)s")
+    from .scene import SceneError
+    from .simulation import NumericalFailure
+
+    previous = signal.signal(signal.SIGTERM, _interrupt)
+    try:
+        return {"run": cmd_run}[args.command](args)
+    except SceneError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return EXIT_INPUT
+    except (FileExistsError, FileNotFoundError, ValueError) as error:
+        print(f"error: {error}", file=sys.stderr)
+        return EXIT_INPUT
+    except NumericalFailure as error:
+        print(f"numerical failure: {error}", file=sys.stderr)
+        return EXIT_NUMERICAL
+    except KeyboardInterrupt:
+        print("interrupted: checkpoint saved", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    finally:
+        signal.signal(signal.SIGTERM, previous)

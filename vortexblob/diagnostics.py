@@ -1,0 +1,83 @@
+"""Invariants of the blob set and errors against an analytic vorticity."""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: Points per side of the probe grid and its half-width in core radii.
+PROBE_POINTS = 61
+PROBE_HALF_WIDTH = 3.0
+
+
+def invariants(blobs) -> dict:
+    """Circulation sum Omega, linear impulse sum (y, -x) Omega, angular impulse
+    sum |x|^2 Omega, and enstrophy sum Omega^2 / dV (particle values)."""
+    x = blobs.positions[:, 0]
+    y = blobs.positions[:, 1]
+    omega = blobs.circulation
+    return {
+        "circulation": float(omega.sum()),
+        "impulse_x": float((y * omega).sum()),
+        "impulse_y": float((-x * omega).sum()),
+        "angular_impulse": float(((x * x + y * y) * omega).sum()),
+        "enstrophy": float((omega * omega / blobs.area).sum()),
+    }
+
+
+def expected_invariants(initial: dict, viscosity: float, freestream, elapsed: float) -> dict:
+    """The exact values in free space after `elapsed` time.
+
+    Circulation is conserved. The self-induced motion conserves the first moment
+    S = sum x Omega and diffusion does not change it, so S(t) = S0 + U Gamma t and
+    the impulse (S_y, -S_x) follows. d/dt sum |x|^2 Omega = 2 U . S + 4 nu Gamma.
+    """
+    gamma = initial["circulation"]
+    ux, uy = freestream
+    s0x, s0y = -initial["impulse_y"], initial["impulse_x"]
+    return {
+        "circulation": gamma,
+        "impulse_x": initial["impulse_x"] + uy * gamma * elapsed,
+        "impulse_y": initial["impulse_y"] - ux * gamma * elapsed,
+        "angular_impulse": (initial["angular_impulse"] + 4.0 * viscosity * gamma * elapsed
+                            + 2.0 * (ux * s0x + uy * s0y) * elapsed
+                            + gamma * (ux * ux + uy * uy) * elapsed ** 2),
+    }
+
+
+def invariant_report(initial: dict, final: dict, expected: dict, scales: dict) -> dict:
+    """{name: {initial, final, expected, relative_error}}, the error relative to `scales`."""
+    out = {}
+    for name, value in expected.items():
+        out[name] = {
+            "initial": initial[name],
+            "final": final[name],
+            "expected": value,
+            "relative_error": abs(final[name] - value) / scales[name],
+        }
+    return out
+
+
+def invariant_scales(blobs) -> dict:
+    """Magnitudes to measure invariant errors against: sum |Omega| times the matching
+    power of the blob set's extent, so that a zero invariant has a finite scale."""
+    total = float(np.abs(blobs.circulation).sum()) or 1.0
+    r2 = (blobs.positions ** 2).sum(axis=1)
+    radius = float(np.sqrt((np.abs(blobs.circulation) * r2).sum() / total)) or 1.0
+    return {"circulation": total, "impulse_x": total * radius, "impulse_y": total * radius,
+            "angular_impulse": total * radius * radius}
+
+
+def probe_grid(center, core_radius, points=PROBE_POINTS, half_width=PROBE_HALF_WIDTH):
+    """(points^2, 2) grid over center +- half_width core radii."""
+    s = np.linspace(-half_width * core_radius, half_width * core_radius, points)
+    gx, gy = np.meshgrid(center[0] + s, center[1] + s, indexing="ij")
+    return np.column_stack((gx.ravel(), gy.ravel()))
+
+
+def relative_errors(approx, exact) -> dict:
+    """Relative L2 and Linf errors of `approx` against `exact`."""
+    diff = approx - exact
+    return {
+        "l2": float(np.sqrt((diff ** 2).sum() / (exact ** 2).sum())),
+        "linf": float(np.abs(diff).max() / np.abs(exact).max()),
+    }

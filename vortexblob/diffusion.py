@@ -1,0 +1,99 @@
+"""Viscous diffusion schemes, d omega / dt = nu lap omega (Eq. 37 in 2D), one class each.
+
+A scheme turns the blob state into rates (dOmega/dt, dsigma/dt), either of which may
+be None, and states its stability limit on the diffusion number nu dt / h^2.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+
+import numpy as np
+
+from . import kernels, operators
+from .registry import Registry
+
+SCHEMES = Registry("diffusion scheme")
+register = SCHEMES.register
+
+
+@functools.lru_cache(maxsize=64)
+def sph_symbol_max(overlap: float, kernel_name: str = "gaussian", samples: int = 97) -> float:
+    """max over wavenumbers q of |sum_n h^2 lap w(n h; sigma) cos(q . n h)| h^2 on the
+    infinite square lattice (units h = 1, sigma = overlap): the spectral radius of
+    the `sph` operator, Eq. 26 with rho -> omega, M -> Omega."""
+    kernel = kernels.get(kernel_name)
+    reach = int(math.ceil(kernel.radius() * overlap))
+    n = np.arange(-reach, reach + 1, dtype=float)
+    nx, ny = np.meshgrid(n, n, indexing="ij")
+    lap = kernel.laplacian(np.hypot(nx, ny), overlap, dim=2)
+    q = np.linspace(0.0, math.pi, samples)
+    # The symbol is sum_nx sum_ny lap cos(qx nx) cos(qy ny): two matrix products.
+    cx = np.cos(np.outer(q, n))
+    symbol = cx @ lap @ cx.T
+    return float(np.abs(symbol).max())
+
+
+class Scheme:
+    """Base: no diffusion, no limit."""
+
+    name = "none"
+
+    def __init__(self, scene):
+        self.scene = scene
+        self.viscosity = scene.viscosity
+
+    def rates(self, positions, circulation, core_radius, area):
+        return None, None
+
+    def diffusion_limit(self, integrator) -> float:
+        """Largest stable nu dt / h^2 with `integrator`; inf when there is none."""
+        return math.inf
+
+
+register("none")(Scheme)
+
+
+@register("sph")
+class SPHDiffusion(Scheme):
+    """The paper's scheme: Eq. 26 with rho -> omega, M -> Omega (Eqs. 41-44).
+
+    [lap omega]_i = sum_j [w''(r_ij) + (d - 1) w'(r_ij) / r_ij] Omega_j, with the self
+    term j = i (its limit d w''(0)) included, and dOmega_i/dt = nu dV_i [lap omega]_i.
+    Neighbours through cell lists: O(N x neighbours) per evaluation.
+    """
+
+    name = "sph"
+
+    def __init__(self, scene):
+        super().__init__(scene)
+        self.kernel = kernels.get(scene.discretization.kernel)
+        self.cutoff = scene.discretization.cutoff
+
+    def rates(self, positions, circulation, core_radius, area):
+        _, lap = operators.blob_field(positions, positions, circulation, core_radius,
+                                      self.kernel, self.cutoff)
+        return self.viscosity * area * lap, None
+
+    def diffusion_limit(self, integrator):
+        overlap = self.scene.discretization.overlap
+        return integrator.stability_interval / sph_symbol_max(float(overlap),
+                                                              self.kernel.name)
+
+
+@register("core_spreading")
+class CoreSpreading(Scheme):
+    """Every core grows as the heat kernel does: d(sigma^2)/dt = 2 nu, circulations fixed.
+
+    Exact for one blob; for many it solves a different equation (Greengard 1985).
+    """
+
+    name = "core_spreading"
+
+    def rates(self, positions, circulation, core_radius, area):
+        return None, self.viscosity / core_radius
+
+
+def get(name):
+    return SCHEMES.get(name)

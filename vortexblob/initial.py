@@ -1,0 +1,247 @@
+"""Initial vorticity elements and the blobs that carry them.
+
+Every `[[vortices]]` entry is one element of a registered type; the elements add up.
+Gaussian elements (lamb_oseen, gaussian) are laid on the lattice x = h (i, j); a
+`point` is a single blob.
+
+Lattice sizing: the lattice covers every place where an element's vorticity exceeds
+`threshold` times the largest initial vorticity at `time.start` *or* at `time.end`,
+the latter estimated by the element's diffused (Lamb-Oseen) profile, so that blobs
+exist wherever the vorticity will have diffused to; no blob is made elsewhere.
+
+Initialisation: a Gaussian blob spreads its circulation with variance sigma^2 per
+axis, which ages a Gaussian field of core r_c^2 to r_c^2 + 2 sigma^2. With
+`initialization = "exact"` the lattice samples the field of core r_c^2 - 2 sigma^2,
+so that the blob sum reproduces the initial field up to quadrature error;
+`"sample"` takes Omega_j = omega(x_j) h^2 and carries an O(sigma^2) smoothing error.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass, fields
+from typing import ClassVar
+
+import numpy as np
+
+from .registry import Registry
+from .scene import SceneError, build, key, positive
+
+log = logging.getLogger(__name__)
+
+ELEMENTS = Registry("vortex type")
+
+
+@dataclass
+class Blobs:
+    """The particle state: positions (N, 2), circulation Omega (N,), core sigma (N,), area dV (N,)."""
+
+    positions: np.ndarray
+    circulation: np.ndarray
+    core_radius: np.ndarray
+    area: np.ndarray
+
+    def __len__(self) -> int:
+        return self.circulation.size
+
+    def copy(self) -> "Blobs":
+        return Blobs(self.positions.copy(), self.circulation.copy(),
+                     self.core_radius.copy(), self.area.copy())
+
+    @property
+    def vorticity(self) -> np.ndarray:
+        """The particle values Omega_i / dV_i."""
+        return self.circulation / self.area
+
+
+def gaussian_vorticity(points, circulation, center, core2):
+    """omega = Gamma / (pi r_c^2) exp(-|x - c|^2 / r_c^2), the Lamb-Oseen profile (4 nu t = r_c^2)."""
+    points = np.asarray(points, float)
+    r2 = (points[:, 0] - center[0]) ** 2 + (points[:, 1] - center[1]) ** 2
+    return circulation / (math.pi * core2) * np.exp(-r2 / core2)
+
+
+def _element(name):
+    def add(cls):
+        cls.type = name
+        ELEMENTS.register(name)(cls)
+        return cls
+    return add
+
+
+@dataclass(frozen=True, kw_only=True)
+class Element:
+    """Common part of the elements: a circulation at a centre."""
+
+    type: ClassVar[str]
+    circulation: float
+    center: tuple[float, float] = key((0.0, 0.0))
+
+    def check(self, scene):
+        """(key, message) when the element cannot be used in `scene`, else None."""
+        return None
+
+    def to_dict(self) -> dict:
+        out = {"type": self.type}
+        for f in fields(self):
+            value = getattr(self, f.name)
+            out[f.name] = list(value) if isinstance(value, tuple) else value
+        return out
+
+    def core2(self, scene) -> float:
+        """r_c^2 of the Gaussian profile at time.start."""
+        raise NotImplementedError
+
+    def core2_at(self, scene, t) -> float:
+        """r_c^2 at time t: a Gaussian of core r_c diffuses to r_c^2 + 4 nu (t - start)."""
+        return self.core2(scene) + 4.0 * scene.viscosity * (t - scene.time.start)
+
+    def peak(self, scene, t) -> float:
+        return abs(self.circulation) / (math.pi * self.core2_at(scene, t))
+
+    def envelope(self, points, scene, t):
+        """|omega| of the element at time t, had it only diffused."""
+        return np.abs(gaussian_vorticity(points, self.circulation, self.center,
+                                         self.core2_at(scene, t)))
+
+    def extent(self, scene, level: float) -> float:
+        """Radius beyond which the envelope stays below `level` at start and end."""
+        radius = 0.0
+        for t in (scene.time.start, scene.time.end):
+            core2 = self.core2_at(scene, t)
+            ratio = self.peak(scene, t) / level
+            if ratio > 1.0:
+                radius = max(radius, math.sqrt(core2 * math.log(ratio)))
+        return radius
+
+    def on_lattice(self) -> bool:
+        return True
+
+    def lattice_vorticity(self, points, scene):
+        """Values omega_j so that Omega_j = omega_j h^2 carry the element on the lattice."""
+        core2 = self.core2(scene)
+        if scene.discretization.initialization == "exact":
+            sigma = scene.discretization.core_radius
+            if core2 > 2.0 * sigma * sigma:
+                core2 -= 2.0 * sigma * sigma
+            else:
+                log.warning("%s core r_c = %.3g is not wider than the blobs (sqrt(2) sigma = "
+                            "%.3g): sampling it instead of deconvolving", self.type,
+                            math.sqrt(core2), math.sqrt(2.0) * sigma)
+        return gaussian_vorticity(points, self.circulation, self.center, core2)
+
+
+@_element("lamb_oseen")
+@dataclass(frozen=True, kw_only=True)
+class LambOseen(Element):
+    """omega = Gamma / (4 pi nu t) exp(-r^2 / 4 nu t) at t = time.start."""
+
+    def check(self, scene):
+        if scene.viscosity <= 0.0:
+            return "type", ("a lamb_oseen vortex has core sqrt(4 nu t) and needs "
+                            "flow.viscosity > 0; use type = \"gaussian\" for an inviscid run")
+        if scene.time.start <= 0.0:
+            return "type", (f"a lamb_oseen vortex is defined at its age time.start, which must be "
+                            f"> 0 (got {scene.time.start})")
+        return None
+
+    def core2(self, scene):
+        return 4.0 * scene.viscosity * scene.time.start
+
+
+@_element("gaussian")
+@dataclass(frozen=True, kw_only=True)
+class Gaussian(Element):
+    """omega = Gamma / (pi r_c^2) exp(-r^2 / r_c^2), r_c = core_radius."""
+
+    core_radius: float = key(check=positive)
+
+    def core2(self, scene):
+        return self.core_radius ** 2
+
+
+@_element("point")
+@dataclass(frozen=True, kw_only=True)
+class Point(Element):
+    """A single blob of the scene's core size: a Gaussian of r_c^2 = 2 sigma^2."""
+
+    def core2(self, scene):
+        sigma = scene.discretization.core_radius
+        return 2.0 * sigma * sigma
+
+    def on_lattice(self) -> bool:
+        return False
+
+    def extent(self, scene, level):
+        # Only a viscous point spreads onto lattice blobs around it.
+        return super().extent(scene, level) if scene.viscosity > 0 else 0.0
+
+
+def build_element(entry, source: str, where: str):
+    if not isinstance(entry, dict):
+        raise SceneError(source, where, None, f"must be a table, got {entry!r}")
+    if "type" not in entry:
+        raise SceneError(source, where, "type",
+                         f"missing required key; one of {', '.join(sorted(ELEMENTS))}")
+    kind = entry["type"]
+    if not isinstance(kind, str) or kind not in ELEMENTS:
+        raise SceneError(source, where, "type",
+                         f"unknown vortex type {kind!r}; one of {', '.join(sorted(ELEMENTS))}")
+    table = {k: v for k, v in entry.items() if k != "type"}
+    return build(ELEMENTS[kind], table, source, where)
+
+
+def lattice(scene) -> np.ndarray:
+    """(N, 2) lattice points x = h (i, j) where some element matters (see module doc)."""
+    h = scene.discretization.spacing
+    elements = [v for v in scene.vortices if v.on_lattice() or scene.viscosity > 0]
+    if not any(v.on_lattice() for v in scene.vortices) and scene.viscosity == 0:
+        return np.zeros((0, 2))
+    peak = max(v.peak(scene, scene.time.start) for v in scene.vortices)
+    # A threshold of 0 keeps everything above double precision's reach.
+    level = max(scene.discretization.threshold, 1e-17) * peak
+    boxes = [(v.center, v.extent(scene, level)) for v in elements]
+    lo = np.min([np.asarray(c) - r for c, r in boxes], axis=0)
+    hi = np.max([np.asarray(c) + r for c, r in boxes], axis=0)
+    ilo = np.floor(lo / h).astype(int)
+    ihi = np.ceil(hi / h).astype(int)
+    count = (ihi - ilo + 1)
+    if count.prod() > 50_000_000:
+        raise SceneError(scene.source, "discretization", "spacing",
+                         f"the lattice would need {count.prod():.3g} points; use a larger spacing "
+                         "or a larger threshold")
+    ii, jj = np.meshgrid(np.arange(ilo[0], ihi[0] + 1), np.arange(ilo[1], ihi[1] + 1),
+                         indexing="ij")
+    points = np.column_stack((ii.ravel() * h, jj.ravel() * h))
+    keep = np.zeros(points.shape[0], bool)
+    for v in elements:
+        for t in (scene.time.start, scene.time.end):
+            keep |= v.envelope(points, scene, t) >= level
+    return points[keep]
+
+
+def make_blobs(scene) -> Blobs:
+    """The initial blobs of a scene."""
+    h = scene.discretization.spacing
+    sigma = scene.discretization.core_radius
+    points = lattice(scene)
+    omega = np.zeros(points.shape[0])
+    for v in scene.vortices:
+        if v.on_lattice():
+            omega += v.lattice_vorticity(points, scene)
+    circulation = omega * h * h
+    singles = [v for v in scene.vortices if not v.on_lattice()]
+    if singles:
+        points = np.vstack([points, [v.center for v in singles]])
+        circulation = np.concatenate([circulation, [v.circulation for v in singles]])
+    n = circulation.size
+    log.info("made %d blobs (spacing %g, core %g)", n, h, sigma)
+    return Blobs(points.astype(float), circulation.astype(float), np.full(n, sigma),
+                 np.full(n, h * h))
+
+
+def is_axisymmetric(scene) -> bool:
+    """All elements are Gaussian and share one centre: the flow is a pure rotation."""
+    c0 = scene.vortices[0].center
+    return all(tuple(v.center) == tuple(c0) for v in scene.vortices)

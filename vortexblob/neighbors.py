@@ -1,0 +1,116 @@
+"""Cell lists: every source within a radius of a target in O(neighbours).
+
+Sources are binned into square cells of side `cell_size`; the sources of a cell are
+contiguous in `order`, from `start[c]` to `start[c + 1]`. A target visits the cells
+that can hold a source within the search radius, in a fixed order, so every sum built
+on these lists is independent of the thread count.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+
+
+class CellList(NamedTuple):
+    order: np.ndarray  # (N,) source indices sorted by cell
+    start: np.ndarray  # (n_cells + 1,) offsets into order
+    origin_x: float
+    origin_y: float
+    cell_size: float
+    nx: int
+    ny: int
+
+
+#: Refuse grids with more cells than this many per source (a sparse, far-flung set).
+_MAX_CELLS_PER_SOURCE = 64
+
+
+def build(x, y, cell_size: float) -> CellList:
+    """Bin the sources (x, y) into cells of side `cell_size`."""
+    x = np.ascontiguousarray(x, dtype=np.float64)
+    y = np.ascontiguousarray(y, dtype=np.float64)
+    if x.size == 0:
+        return CellList(np.zeros(0, np.int64), np.zeros(2, np.int64), 0.0, 0.0, 1.0, 1, 1)
+    if not cell_size > 0.0 or not math.isfinite(cell_size):
+        raise ValueError(f"cell size must be positive and finite, got {cell_size}")
+    x0, y0 = float(x.min()), float(y.min())
+    span = max(float(x.max()) - x0, float(y.max()) - y0)
+    # Coarsen the cells rather than allocate a grid much larger than the source count.
+    limit = max(16, _MAX_CELLS_PER_SOURCE * x.size)
+    while (span / cell_size + 1.0) ** 2 > limit:
+        cell_size *= 2.0
+    nx = int((float(x.max()) - x0) / cell_size) + 1
+    ny = int((float(y.max()) - y0) / cell_size) + 1
+    order, start = _bin(x, y, x0, y0, cell_size, nx, ny)
+    return CellList(order, start, x0, y0, cell_size, nx, ny)
+
+
+@njit(cache=True)
+def _bin(x, y, x0, y0, cell_size, nx, ny):
+    n = x.size
+    cell = np.empty(n, np.int64)
+    count = np.zeros(nx * ny + 1, np.int64)
+    for i in range(n):
+        cx = min(int((x[i] - x0) / cell_size), nx - 1)
+        cy = min(int((y[i] - y0) / cell_size), ny - 1)
+        cell[i] = cx * ny + cy
+        count[cell[i] + 1] += 1
+    start = np.cumsum(count)
+    fill = start[:-1].copy()
+    order = np.empty(n, np.int64)
+    for i in range(n):
+        c = cell[i]
+        order[fill[c]] = i
+        fill[c] += 1
+    return order, start
+
+
+@njit(inline="always", cache=True)
+def cell_range(xt, yt, radius, origin_x, origin_y, cell_size, nx, ny):
+    """Inclusive cell index bounds (cx0, cx1, cy0, cy1) of the disc of `radius` at (xt, yt).
+
+    Empty (cx0 > cx1) when the disc misses the grid.
+    """
+    fx0 = (xt - radius - origin_x) / cell_size
+    fx1 = (xt + radius - origin_x) / cell_size
+    fy0 = (yt - radius - origin_y) / cell_size
+    fy1 = (yt + radius - origin_y) / cell_size
+    if fx1 < 0.0 or fy1 < 0.0 or fx0 >= nx or fy0 >= ny:
+        return 1, 0, 1, 0
+    cx0 = max(int(math.floor(fx0)), 0)
+    cx1 = min(int(math.floor(fx1)), nx - 1)
+    cy0 = max(int(math.floor(fy0)), 0)
+    cy1 = min(int(math.floor(fy1)), ny - 1)
+    return cx0, cx1, cy0, cy1
+
+
+def pairs(cells: CellList, xs, ys, xt, yt, radius: float):
+    """All (target, source) index pairs closer than `radius`, target-major: for tests."""
+    return _pairs(np.ascontiguousarray(xs, np.float64), np.ascontiguousarray(ys, np.float64),
+                  np.ascontiguousarray(xt, np.float64), np.ascontiguousarray(yt, np.float64),
+                  radius, cells.order, cells.start, cells.origin_x, cells.origin_y,
+                  cells.cell_size, cells.nx, cells.ny)
+
+
+@njit(cache=True)
+def _pairs(xs, ys, xt, yt, radius, order, start, x0, y0, cell_size, nx, ny):
+    out_t = []
+    out_s = []
+    r2max = radius * radius
+    for i in range(xt.size):
+        cx0, cx1, cy0, cy1 = cell_range(xt[i], yt[i], radius, x0, y0, cell_size, nx, ny)
+        for cx in range(cx0, cx1 + 1):
+            for cy in range(cy0, cy1 + 1):
+                c = cx * ny + cy
+                for k in range(start[c], start[c + 1]):
+                    j = order[k]
+                    dx = xt[i] - xs[j]
+                    dy = yt[i] - ys[j]
+                    if dx * dx + dy * dy < r2max:
+                        out_t.append(i)
+                        out_s.append(j)
+    return np.array(out_t, dtype=np.int64), np.array(out_s, dtype=np.int64)

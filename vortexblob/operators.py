@@ -1,0 +1,224 @@
+"""SPH operators of Section 2 (Eqs. 10, 20, 26, 28, 30), in 1D and 2D.
+
+Particle j carries mass M_j and a smoothing length; pair (i, j) uses particle j's
+length by default (`pair_length="j"`), as in Eqs. 9 and 44 where each particle
+spreads its own mass. The density passed to the gradient and the Laplacian is used
+as given (the prescribed rho_i of Eq. 64); `sph_density` is the kernel estimate of
+Eq. 10. No ghost particles are added here.
+
+All sums run over cell-list neighbours within the kernel's support, one thread per
+target, sources in a fixed order: the results do not depend on the thread count.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from . import kernels as _kernels
+from . import neighbors
+from .kernels import DEFAULT_CUTOFF, evaluate
+
+PAIR_LENGTHS = {"j": 0, "i": 1, "mean": 2}
+
+
+@njit(inline="always", cache=True)
+def pair_length(length_i, length_j, mode):
+    if mode == 0:
+        return length_j
+    if mode == 1:
+        return length_i
+    return 0.5 * (length_i + length_j)
+
+
+@njit(parallel=True, cache=True)
+def particle_sums(x, y, phi, mass, length, kernel, dim, mode, reach, order, start,
+                  x0, y0, cell_size, nx, ny, out):
+    """Per-particle moments of the SPH operators, written to out[:, i]:
+
+    0: rho_i = sum_j w_ij M_j                                 (Eq. 10, j = i included)
+    1, 2: D_i = sum_{j != i} w'_ij e_ij M_j                   (Eq. 20, grad rho)
+    3, 4: G_i = sum_{j != i} w'_ij e_ij (phi_i - phi_j) M_j   (Eq. 28 numerator)
+    5: A_i = sum_{j != i} (w''_ij + (d-1) w'_ij / r_ij) (phi_i - phi_j) M_j  (Eq. 30)
+
+    e_ij = (x_i - x_j) / r_ij; `reach` is the kernel support in units of length.
+    """
+    n = x.size
+    lmax = 0.0
+    for j in range(n):
+        lmax = max(lmax, length[j])
+    search = reach * lmax
+    for i in prange(n):
+        rho = 0.0
+        dx_sum = 0.0
+        dy_sum = 0.0
+        gx = 0.0
+        gy = 0.0
+        a = 0.0
+        cx0, cx1, cy0, cy1 = neighbors.cell_range(x[i], y[i], search, x0, y0, cell_size, nx, ny)
+        for cx in range(cx0, cx1 + 1):
+            for cy in range(cy0, cy1 + 1):
+                c = cx * ny + cy
+                for k in range(start[c], start[c + 1]):
+                    j = order[k]
+                    ell = pair_length(length[i], length[j], mode)
+                    dx = x[i] - x[j]
+                    dy = y[i] - y[j]
+                    r = np.sqrt(dx * dx + dy * dy)
+                    if r >= reach * ell:
+                        continue
+                    w, dw, d2w, lap = evaluate(kernel, r, ell, dim)
+                    rho += w * mass[j]
+                    if j == i or r == 0.0:
+                        continue
+                    ex = dx / r
+                    ey = dy / r
+                    dphi = phi[i] - phi[j]
+                    dx_sum += dw * ex * mass[j]
+                    dy_sum += dw * ey * mass[j]
+                    gx += dw * ex * dphi * mass[j]
+                    gy += dw * ey * dphi * mass[j]
+                    a += lap * dphi * mass[j]
+        out[0, i] = rho
+        out[1, i] = dx_sum
+        out[2, i] = dy_sum
+        out[3, i] = gx
+        out[4, i] = gy
+        out[5, i] = a
+
+
+@njit(parallel=True, cache=True)
+def field_sums(xt, yt, xs, ys, strength, length, kernel, dim, reach, order, start,
+               x0, y0, cell_size, nx, ny, out):
+    """Blob field and its Laplacian at targets: out[0, i] = sum_j w(|x_i - x_j|; l_j) S_j
+    (Eq. 44) and out[1, i] = sum_j [w'' + (d-1) w'/r](r_ij; l_j) S_j (trace of Eq. 26,
+    the term j at r = 0 included)."""
+    lmax = 0.0
+    for j in range(xs.size):
+        lmax = max(lmax, length[j])
+    search = reach * lmax
+    for i in prange(xt.size):
+        value = 0.0
+        lap_sum = 0.0
+        cx0, cx1, cy0, cy1 = neighbors.cell_range(xt[i], yt[i], search, x0, y0, cell_size, nx, ny)
+        for cx in range(cx0, cx1 + 1):
+            for cy in range(cy0, cy1 + 1):
+                c = cx * ny + cy
+                for k in range(start[c], start[c + 1]):
+                    j = order[k]
+                    dx = xt[i] - xs[j]
+                    dy = yt[i] - ys[j]
+                    r = np.sqrt(dx * dx + dy * dy)
+                    if r >= reach * length[j]:
+                        continue
+                    w, dw, d2w, lap = evaluate(kernel, r, length[j], dim)
+                    value += w * strength[j]
+                    lap_sum += lap * strength[j]
+        out[0, i] = value
+        out[1, i] = lap_sum
+
+
+def as_points(x):
+    """(N,), (N, 1) or (N, 2) positions -> (x, y, dim) as contiguous float64 arrays."""
+    x = np.asarray(x, dtype=np.float64)
+    if x.ndim == 1:
+        return np.ascontiguousarray(x), np.zeros(x.size), 1
+    if x.ndim == 2 and x.shape[1] == 1:
+        return np.ascontiguousarray(x[:, 0]), np.zeros(x.shape[0]), 1
+    if x.ndim == 2 and x.shape[1] == 2:
+        return np.ascontiguousarray(x[:, 0]), np.ascontiguousarray(x[:, 1]), 2
+    raise ValueError(f"positions must have shape (N,), (N, 1) or (N, 2), got {x.shape}")
+
+
+def _per_particle(value, n, name):
+    value = np.broadcast_to(np.asarray(value, dtype=np.float64), (n,))
+    if not np.all(np.isfinite(value)):
+        raise ValueError(f"{name} must be finite")
+    return np.ascontiguousarray(value)
+
+
+def _moments(x, phi, mass, length, kernel, pair_length, cutoff):
+    kernel = _kernels.get("gaussian") if kernel is None else kernel
+    if pair_length not in PAIR_LENGTHS:
+        raise ValueError(f"pair_length must be one of {sorted(PAIR_LENGTHS)}, got {pair_length!r}")
+    px, py, dim = as_points(x)
+    n = px.size
+    phi = _per_particle(0.0 if phi is None else phi, n, "phi")
+    mass = _per_particle(mass, n, "mass")
+    length = _per_particle(length, n, "length")
+    if np.any(length <= 0):
+        raise ValueError("smoothing lengths must be positive")
+    reach = kernel.radius(cutoff)
+    cells = neighbors.build(px, py, reach * float(length.max()))
+    out = np.empty((6, n))
+    particle_sums(px, py, phi, mass, length, kernel.kernel_id, dim, PAIR_LENGTHS[pair_length],
+                  reach, cells.order, cells.start, cells.origin_x, cells.origin_y,
+                  cells.cell_size, cells.nx, cells.ny, out)
+    return out, dim
+
+
+def _shape_vector(v, x):
+    """Return a gradient in the layout of the positions: (N,) for (N,) input."""
+    x = np.asarray(x)
+    if x.ndim == 1:
+        return v[:, 0]
+    return v[:, : x.shape[1]]
+
+
+def sph_density(x, mass, length, kernel=None, pair_length="j", cutoff=DEFAULT_CUTOFF):
+    """rho_i = sum_j w(|x_i - x_j|) M_j, Eq. 10 (the self term j = i included)."""
+    out, _ = _moments(x, None, mass, length, kernel, pair_length, cutoff)
+    return out[0]
+
+
+def sph_density_gradient(x, mass, length, kernel=None, pair_length="j", cutoff=DEFAULT_CUTOFF):
+    """[grad rho]_i = sum_{j != i} w'(r_ij) (x_i - x_j) / r_ij M_j, Eq. 20."""
+    out, _ = _moments(x, None, mass, length, kernel, pair_length, cutoff)
+    return _shape_vector(out[1:3].T, x)
+
+
+def sph_gradient(x, phi, mass, density, length, kernel=None, pair_length="j",
+                 cutoff=DEFAULT_CUTOFF):
+    """[grad phi]_i = -1/rho_i sum_{j != i} w'(r_ij) e_ij (phi_i - phi_j) M_j, Eq. 28."""
+    out, _ = _moments(x, phi, mass, length, kernel, pair_length, cutoff)
+    density = _per_particle(density, out.shape[1], "density")
+    return _shape_vector((-out[3:5] / density).T, x)
+
+
+def sph_laplacian(x, phi, mass, density, length, kernel=None, pair_length="j",
+                  cutoff=DEFAULT_CUTOFF):
+    """[lap phi]_i of Eq. 30, in its factorised O(N x neighbours) form.
+
+    The double sum of Eq. 30 is the product of two single sums,
+    sum_j sum_k w'_ij w'_ik e_ij . e_ik (phi_i - phi_j) M_j M_k = G_i . D_i,
+    so that rho_i [lap phi]_i = -A_i + 2 G_i . D_i / rho_i, with A, G, D of
+    `particle_sums` (equivalently -A_i - 2 [grad phi]_i . [grad rho]_i).
+    """
+    out, _ = _moments(x, phi, mass, length, kernel, pair_length, cutoff)
+    rho = _per_particle(density, out.shape[1], "density")
+    g_dot_d = out[3] * out[1] + out[4] * out[2]
+    return (-out[5] + 2.0 * g_dot_d / rho) / rho
+
+
+def blob_field(targets, positions, strength, length, kernel=None, cutoff=DEFAULT_CUTOFF):
+    """(value, laplacian) of sum_j w(x - x_j; l_j) S_j at the targets (Eqs. 44 and 26).
+
+    With S = Omega this is the blob vorticity and its Laplacian; the term of a blob at
+    its own position is included, as Eq. 26 requires.
+    """
+    kernel = _kernels.get("gaussian") if kernel is None else kernel
+    xs, ys, dim = as_points(positions)
+    xt, yt, dim_t = as_points(targets)
+    if dim != dim_t:
+        raise ValueError("targets and positions must have the same dimension")
+    strength = _per_particle(strength, xs.size, "strength")
+    length = _per_particle(length, xs.size, "length")
+    out = np.zeros((2, xt.size))
+    if xs.size == 0:
+        return out[0], out[1]
+    reach = kernel.radius(cutoff)
+    cells = neighbors.build(xs, ys, reach * float(length.max()))
+    field_sums(xt, yt, xs, ys, strength, length, kernel.kernel_id, dim, reach, cells.order,
+               cells.start, cells.origin_x, cells.origin_y, cells.cell_size, cells.nx,
+               cells.ny, out)
+    return out[0], out[1]
