@@ -9,11 +9,21 @@ PROBE_POINTS = 61
 PROBE_HALF_WIDTH = 3.0
 
 
-def invariants(blobs) -> dict:
+def reference_point(blobs) -> np.ndarray:
+    """The |Omega|-weighted centroid: the fixed point the moments are taken about, so
+    that they do not depend on where the scene sits (nor lose digits far from 0)."""
+    weight = np.abs(blobs.circulation)
+    total = weight.sum()
+    if total == 0.0:
+        return np.zeros(2)
+    return (blobs.positions * weight[:, None]).sum(axis=0) / total
+
+
+def invariants(blobs, origin=(0.0, 0.0)) -> dict:
     """Circulation sum Omega, linear impulse sum (y, -x) Omega, angular impulse
-    sum |x|^2 Omega, and enstrophy sum Omega^2 / dV (particle values)."""
-    x = blobs.positions[:, 0]
-    y = blobs.positions[:, 1]
+    sum |x|^2 Omega (x measured from `origin`), and enstrophy sum Omega^2 / dV."""
+    x = blobs.positions[:, 0] - origin[0]
+    y = blobs.positions[:, 1] - origin[1]
     omega = blobs.circulation
     return {
         "circulation": float(omega.sum()),
@@ -57,11 +67,11 @@ def invariant_report(initial: dict, final: dict, expected: dict, scales: dict) -
     return out
 
 
-def invariant_scales(blobs) -> dict:
+def invariant_scales(blobs, origin=(0.0, 0.0)) -> dict:
     """Magnitudes to measure invariant errors against: sum |Omega| times the matching
     power of the blob set's extent, so that a zero invariant has a finite scale."""
     total = float(np.abs(blobs.circulation).sum()) or 1.0
-    r2 = (blobs.positions ** 2).sum(axis=1)
+    r2 = ((blobs.positions - np.asarray(origin)) ** 2).sum(axis=1)
     radius = float(np.sqrt((np.abs(blobs.circulation) * r2).sum() / total)) or 1.0
     return {"circulation": total, "impulse_x": total * radius, "impulse_y": total * radius,
             "angular_impulse": total * radius * radius}

@@ -1,7 +1,7 @@
 """Viscous diffusion schemes, d omega / dt = nu lap omega (Eq. 37 in 2D), one class each.
 
-A scheme turns the blob state into rates (dOmega/dt, dsigma/dt), either of which may
-be None, and states its stability limit on the diffusion number nu dt / h^2.
+A scheme turns the blob state into rates (dOmega/dt, d(sigma^2)/dt), either of which
+may be None, and states its stability limit on the diffusion number nu dt / h^2.
 """
 
 from __future__ import annotations
@@ -92,7 +92,8 @@ class CoreSpreading(Scheme):
     name = "core_spreading"
 
     def rates(self, positions, circulation, core_radius, area):
-        return None, self.viscosity / core_radius
+        # sigma^2 grows linearly, so every Runge-Kutta method integrates it exactly.
+        return None, np.full_like(core_radius, 2.0 * self.viscosity)
 
 
 def get(name):

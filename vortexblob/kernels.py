@@ -73,7 +73,7 @@ class Kernel:
             return 1.0
         # exp(-q^2/2) q^2 < cutoff once q > sqrt(-2 ln cutoff) + a margin for the q^2 of w''.
         q = math.sqrt(-2.0 * math.log(cutoff))
-        return math.sqrt(q * q + 4.0 * math.log(q))
+        return math.sqrt(q * q + 6.0 * math.log(q))
 
     def _table(self, r, gamma, dim):
         r = np.asarray(r, dtype=float)

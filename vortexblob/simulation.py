@@ -72,8 +72,9 @@ class Simulation:
         t = scene.time
         self.n_steps = max(1, int(math.ceil((t.end - t.start) / t.dt - 1e-9)))
         self.substeps, self.diffusion_number, self.diffusion_limit = self._plan_diffusion()
-        self.initial_invariants = diagnostics.invariants(self.blobs)
-        self.scales = diagnostics.invariant_scales(self.blobs)
+        self.origin = diagnostics.reference_point(self.blobs)
+        self.initial_invariants = diagnostics.invariants(self.blobs, self.origin)
+        self.scales = diagnostics.invariant_scales(self.blobs, self.origin)
         self.max_circulation = float(np.abs(self.blobs.circulation).max(initial=0.0))
         self.rotation_per_step = self._check_rotation()
 
@@ -96,7 +97,8 @@ class Simulation:
         return value
 
     def _rates(self, state, t):
-        positions, circulation, core_radius = state
+        positions, circulation, core2 = state
+        core_radius = np.sqrt(core2)
         with self.timers("velocity"):
             u = biot_savart.velocity(positions, circulation, core_radius,
                                      method=self.scene.velocity.method,
@@ -163,10 +165,10 @@ class Simulation:
         t1 = self.time_at(self.step_count + 1)
         h = (t1 - t0) / self.substeps
         b = self.blobs
-        state = (b.positions, b.circulation, b.core_radius)
+        state = (b.positions, b.circulation, b.core_radius ** 2)
         for k in range(self.substeps):
             state = self.integrator(self._rates, state, t0 + k * h, h)
-        b.positions, b.circulation, b.core_radius = state
+        b.positions, b.circulation, b.core_radius = state[0], state[1], np.sqrt(state[2])
         self.step_count += 1
         self.time = t1
         self._check_state()
@@ -204,7 +206,7 @@ class Simulation:
 
     def diagnostics_row(self, wall):
         row = {"t": self.time, "step": self.step_count, "n_blobs": len(self.blobs)}
-        row.update(diagnostics.invariants(self.blobs))
+        row.update(diagnostics.invariants(self.blobs, self.origin))
         e = self.errors()
         row["error_l2"], row["error_linf"] = e["l2"], e["linf"]
         row["wall_seconds"] = wall
@@ -212,7 +214,7 @@ class Simulation:
 
     def invariant_report(self) -> dict:
         s = self.scene
-        final = diagnostics.invariants(self.blobs)
+        final = diagnostics.invariants(self.blobs, self.origin)
         expected = diagnostics.expected_invariants(self.initial_invariants, s.viscosity,
                                                    s.flow.freestream, self.time - s.time.start)
         report = diagnostics.invariant_report(self.initial_invariants, final, expected,
@@ -266,6 +268,7 @@ class Simulation:
             "wall_seconds": wall,
             "error": self.errors(),
             "invariants": self.invariant_report(),
+            "reference_point": [float(c) for c in self.origin],
             "diffusion": {"scheme": s.scheme, "diffusion_number": self.diffusion_number,
                           "limit": self.diffusion_limit, "substeps": self.substeps},
             "advection": {"rotation_per_step": self.rotation_per_step,
@@ -277,13 +280,18 @@ class Simulation:
         b = self.blobs
         return {"positions": b.positions, "circulation": b.circulation,
                 "core_radius": b.core_radius, "area": b.area,
-                "step": np.int64(self.step_count), "time": np.float64(self.time)}
+                "step": np.int64(self.step_count), "time": np.float64(self.time),
+                "origin": self.origin, "initial_invariants": np.str_(json.dumps(
+                    self.initial_invariants)), "scales": np.str_(json.dumps(self.scales))}
 
     def restore(self, state: dict):
         self.blobs = initial.Blobs(state["positions"].copy(), state["circulation"].copy(),
                                    state["core_radius"].copy(), state["area"].copy())
         self.step_count = int(state["step"])
         self.time = float(state["time"])
+        self.origin = state["origin"].copy()
+        self.initial_invariants = json.loads(str(state["initial_invariants"]))
+        self.scales = json.loads(str(state["scales"]))
 
 
 def _progress(total, done, enabled):

@@ -1,0 +1,84 @@
+import math
+
+import numba
+import numpy as np
+import pytest
+
+from vortexblob import analytic, biot_savart, initial
+from tests.conftest import lamb_oseen_scene
+
+
+def sets(rng):
+    n = 700
+    yield "uniform", rng.random((n, 2)), rng.normal(size=n), np.full(n, 0.03)
+    yield "clustered", rng.normal(0, 0.01, (n, 2)), rng.normal(size=n), 0.002 + 0.01 * rng.random(n)
+    line = np.column_stack((np.linspace(0, 1, n), np.zeros(n)))
+    yield "collinear", line, rng.normal(size=n), np.full(n, 0.01)
+    p = np.repeat(rng.random((n // 2, 2)), 2, axis=0)
+    yield "coincident", p, rng.normal(size=p.shape[0]), np.full(p.shape[0], 0.05)
+
+
+def test_direct_sum_matches_the_numpy_reference(rng):
+    for name, p, g, s in sets(rng):
+        targets = np.vstack([p[:50], rng.random((50, 2))])
+        for t in (None, targets):
+            fast = biot_savart.velocity(p, g, s, t, method="direct")
+            ref = biot_savart.velocity_reference(p, g, s, t)
+            assert np.abs(fast - ref).max() <= 1e-14 * np.abs(ref).max(), name
+
+
+def test_plain_loop_is_the_same_sum(rng):
+    p, g, s = rng.random((300, 2)), rng.normal(size=300), np.full(300, 0.05)
+    u = np.empty(300)
+    v = np.empty(300)
+    biot_savart.velocity_plain(p[:, 0].copy(), p[:, 1].copy(), g, s, p[:, 0].copy(),
+                               p[:, 1].copy(), u, v)
+    ref = biot_savart.velocity_reference(p, g, s)
+    assert np.abs(np.column_stack((u, v)) - ref).max() <= 1e-13 * np.abs(ref).max()
+
+
+def test_vectorised_exponential_is_accurate_to_a_few_ulp():
+    a = np.concatenate([np.geomspace(1e-300, 1e-3, 2000), np.linspace(1e-3, 60, 20000)])
+    got = np.array([biot_savart.one_minus_exp.py_func(x) for x in a])
+    exact = -np.expm1(-a)
+    assert np.max(np.abs(got - exact) / exact) < 4e-16
+
+
+def test_single_blob_and_its_own_position():
+    u = biot_savart.velocity(np.zeros((1, 2)), [2.0], [0.1])
+    assert np.all(u == 0.0)
+    far = biot_savart.velocity(np.zeros((1, 2)), [2.0], [0.1], targets=[[3.0, 0.0]])
+    assert far[0] == pytest.approx([0.0, 2.0 / (2 * math.pi * 3.0)], rel=1e-14)
+
+
+def test_blobs_reproduce_the_lamb_oseen_velocity():
+    scene = lamb_oseen_scene(h=0.02, threshold=1e-12)
+    blobs = initial.make_blobs(scene)
+    r = np.linspace(0.0, 0.8, 41)[1:]
+    points = np.column_stack((r * np.cos(0.3), r * np.sin(0.3)))
+    u = biot_savart.velocity(blobs.positions, blobs.circulation, blobs.core_radius, points)
+    exact = analytic.lamb_oseen_velocity(points, 1.0, (0.0, 0.0), 4 * 0.01 * 1.0)
+    assert np.abs(u - exact).max() < 1e-8 * np.abs(exact).max()
+    # u_theta = Gamma / (2 pi r) (1 - exp(-r^2 / 4 nu t))
+    u_theta = 1.0 / (2 * math.pi * r) * (1 - np.exp(-r * r / 0.04))
+    assert np.allclose(np.hypot(*u.T), u_theta, rtol=1e-7)
+
+
+def test_independent_of_the_thread_count(rng):
+    p, g, s = rng.random((2000, 2)), rng.normal(size=2000), np.full(2000, 0.02)
+    before = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = biot_savart.velocity(p, g, s)
+        numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+        many = biot_savart.velocity(p, g, s)
+    finally:
+        numba.set_num_threads(before)
+    assert np.array_equal(one, many)
+
+
+def test_bad_shapes_and_methods_are_refused():
+    with pytest.raises(ValueError, match="shape"):
+        biot_savart.velocity(np.zeros((3, 3)), 1.0, 1.0)
+    with pytest.raises(ValueError, match="method"):
+        biot_savart.velocity(np.zeros((3, 2)), 1.0, 1.0, method="tree")

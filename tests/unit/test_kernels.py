@@ -1,0 +1,66 @@
+import math
+
+import numpy as np
+import pytest
+from scipy import integrate
+
+from vortexblob import kernels
+
+NAMES = sorted(kernels.KERNELS)
+
+
+@pytest.mark.parametrize("name", NAMES)
+@pytest.mark.parametrize("gamma", [0.3, 1.0, 2.5])
+def test_normalised_in_1d_and_2d(name, gamma):
+    k = kernels.get(name)
+    reach = k.radius() * gamma
+    one_d = 2 * integrate.quad(lambda r: k.w(r, gamma, dim=1), 0, reach, epsabs=1e-14)[0]
+    two_d = integrate.quad(lambda r: 2 * math.pi * r * k.w(r, gamma, dim=2), 0, reach,
+                           epsabs=1e-14)[0]
+    assert one_d == pytest.approx(1.0, abs=1e-10)
+    assert two_d == pytest.approx(1.0, abs=1e-10)
+
+
+@pytest.mark.parametrize("gamma", [0.5, 1.3])
+def test_gaussian_second_moment_is_gamma_squared_per_axis(gamma):
+    k = kernels.get("gaussian")
+    reach = k.radius() * gamma
+    m1 = 2 * integrate.quad(lambda r: r * r * k.w(r, gamma, dim=1), 0, reach)[0]
+    m2 = integrate.quad(lambda r: 2 * math.pi * r ** 3 * k.w(r, gamma, dim=2), 0, reach)[0]
+    assert m1 == pytest.approx(gamma ** 2, rel=1e-10)
+    assert m2 == pytest.approx(2 * gamma ** 2, rel=1e-10)  # |x|^2 = x^2 + y^2
+
+
+@pytest.mark.parametrize("name", NAMES)
+@pytest.mark.parametrize("dim", [1, 2])
+def test_derivatives_match_finite_differences(name, dim):
+    k = kernels.get(name)
+    gamma = 0.7
+    r = np.linspace(0.05, 0.95 * k.radius(1e-6) * gamma, 40)
+    eps = 1e-5
+    fd1 = (k.w(r + eps, gamma, dim) - k.w(r - eps, gamma, dim)) / (2 * eps)
+    fd2 = (k.w(r + eps, gamma, dim) - 2 * k.w(r, gamma, dim) + k.w(r - eps, gamma, dim)) / eps ** 2
+    scale = k.w(0.0, gamma, dim)
+    assert np.abs(k.dw(r, gamma, dim) - fd1).max() < 1e-8 * scale / gamma
+    assert np.abs(k.d2w(r, gamma, dim) - fd2).max() < 1e-4 * scale / gamma ** 2
+    lap = k.d2w(r, gamma, dim) + (dim - 1) * k.dw(r, gamma, dim) / r
+    assert np.allclose(k.laplacian(r, gamma, dim), lap, rtol=1e-12, atol=1e-14 * scale)
+
+
+@pytest.mark.parametrize("dim", [1, 2])
+def test_laplacian_at_the_origin_is_d_times_w2(dim):
+    k = kernels.get("gaussian")
+    assert k.laplacian(0.0, 0.8, dim) == pytest.approx(dim * k.d2w(0.0, 0.8, dim), rel=1e-14)
+    assert k.dw(0.0, 0.8, dim) == 0.0
+
+
+def test_truncation_radius_bounds_the_kernel():
+    k = kernels.get("gaussian")
+    q = k.radius(1e-12)
+    tail = max(abs(k.w(q, 1.0)), abs(k.d2w(q, 1.0)), abs(k.laplacian(q, 1.0)))
+    assert tail < 1e-12 * k.w(0.0, 1.0)
+
+
+def test_unknown_kernel_names_the_choices():
+    with pytest.raises(KeyError, match="gaussian"):
+        kernels.get("cubic")
