@@ -2,6 +2,10 @@
 
 __version__ = "0.1.0"
 
+from . import cpu as _cpu  # noqa: E402
+
+_cpu.configure()
+
 from .scene import Scene, SceneError, load_case  # noqa: E402
 from .simulation import NumericalFailure, Simulation  # noqa: E402
 

@@ -13,18 +13,39 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from llvmlite import ir
+from numba import njit, prange, types
+from numba.extending import intrinsic
+
+from . import neighbors
 
 TWO_PI = 2.0 * math.pi
-METHODS = ("direct", "auto")
+METHODS = ("direct", "fmm", "auto")
+
+#: Blob counts above which method "auto" takes the FMM, by pyfmmlib precision level:
+#: the measured crossovers (scripts/bench_velocity.py), where the FMM's time drops below
+#: the direct sum's on 2 cores (levels 4 and 5 cost about twice levels 1 to 3).
+AUTO_CROSSOVER = {1: 16_000, 2: 16_000, 3: 16_000, 4: 32_000, 5: 32_000}
+
+#: pyfmmlib's precision levels iprec and the relative accuracy each asks for.
+FMM_LEVELS = ((1, 0.5e-3), (2, 0.5e-6), (3, 0.5e-9), (4, 0.5e-12), (5, 0.5e-15))
 
 
 # Cody-Waite split of ln 2 and the Taylor coefficients of -expm1(-r) = r - r^2/2! + ...
 LN2_HI = 6.93147180369123816490e-01
 LN2_LO = 1.90821492927058770002e-10
 INV_LN2 = 1.44269504088896338700e+00
-_C = [-((-1.0) ** n) / math.factorial(n) for n in range(1, 15)]
-C1, C2, C3, C4, C5, C6, C7, C8, C9, C10, C11, C12, C13, C14 = _C
+_C = [-((-1.0) ** n) / math.factorial(n) for n in range(1, 14)]
+C1, C2, C3, C4, C5, C6, C7, C8, C9, C10, C11, C12, C13 = _C
+
+
+@intrinsic
+def _as_float64(typingctx, bits):
+    """Reinterpret the bits of an int64 as a float64 (an LLVM bitcast, which vectorises)."""
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], ir.DoubleType())
+
+    return types.float64(types.int64), codegen
 
 
 @njit(inline="always", cache=True)
@@ -32,14 +53,13 @@ def one_minus_exp(a):
     """1 - exp(-a) for a >= 0, to a few ulp, in arithmetic that LLVM vectorises.
 
     a = k ln 2 + r with |r| <= ln 2 / 2, so 1 - exp(-a) = (1 - 2^-k) + 2^-k (1 - e^-r);
-    1 - e^-r by its Taylor polynomial (no cancellation as a -> 0), 2^-k exactly by
-    selects on the bits of k. a is clamped at 40, where exp(-a) < 5e-18.
+    1 - e^-r by its Taylor polynomial to r^13 (no cancellation as a -> 0), 2^-k built
+    from its exponent bits. a is clamped at 40, where exp(-a) < 5e-18.
     """
     a = min(a, 40.0)
     k = math.floor(a * INV_LN2 + 0.5)
     r = (a - k * LN2_HI) - k * LN2_LO
-    q = C14
-    q = q * r + C13
+    q = C13
     q = q * r + C12
     q = q * r + C11
     q = q * r + C10
@@ -53,14 +73,7 @@ def one_minus_exp(a):
     q = q * r + C2
     q = q * r + C1
     q = q * r
-    ki = int(k)
-    p = 1.0
-    p *= 0.5 if ki & 1 else 1.0
-    p *= 0.25 if ki & 2 else 1.0
-    p *= 0.0625 if ki & 4 else 1.0
-    p *= 0.00390625 if ki & 8 else 1.0
-    p *= 1.52587890625e-05 if ki & 16 else 1.0
-    p *= 2.3283064365386963e-10 if ki & 32 else 1.0
+    p = _as_float64((1023 - np.int64(k)) << 52)
     return (1.0 - p) + p * q
 
 
@@ -90,7 +103,26 @@ def velocity_direct(xs, ys, gamma, half_inv_sigma2, xt, yt, u, v):
 
 @njit(parallel=True, cache=True)
 def velocity_plain(xs, ys, gamma, sigma, xt, yt, u, v):
-    """The same sum with math.exp: the scalar loop LLVM does not vectorise (a baseline)."""
+    """The same sum around math.exp: the scalar loop LLVM does not vectorise (a baseline)."""
+    inv_two_pi = 1.0 / TWO_PI
+    for i in prange(xt.size):
+        su = 0.0
+        sv = 0.0
+        for j in range(xs.size):
+            dx = xt[i] - xs[j]
+            dy = yt[i] - ys[j]
+            r2 = dx * dx + dy * dy
+            if r2 > 0.0:
+                f = gamma[j] * (1.0 - math.exp(-0.5 * r2 / (sigma[j] * sigma[j]))) / r2
+                su -= f * dy
+                sv += f * dx
+        u[i] = su * inv_two_pi
+        v[i] = sv * inv_two_pi
+
+
+@njit(parallel=True, cache=True)
+def velocity_plain_expm1(xs, ys, gamma, sigma, xt, yt, u, v):
+    """The plain loop around math.expm1 (accurate as r -> 0, and scalar too)."""
     inv_two_pi = 1.0 / TWO_PI
     for i in prange(xt.size):
         su = 0.0
@@ -105,6 +137,108 @@ def velocity_plain(xs, ys, gamma, sigma, xt, yt, u, v):
                 sv += f * dx
         u[i] = su * inv_two_pi
         v[i] = sv * inv_two_pi
+
+
+@njit(parallel=True, fastmath={"reassoc", "contract"}, cache=True)
+def near_correction(xs, ys, gamma, half_inv_sigma2, reach, xt, yt, order, start, x0, y0,
+                    cell_size, nx, ny, u, v):
+    """Add the Gaussian part of the regularised kernel to point-vortex velocities:
+    - Gamma_j exp(-r^2 / 2 sigma_j^2) / (2 pi r^2) (-dy, dx) for the sources within
+    reach_j = sigma_j sqrt(2 ln(1 / tolerance)) of each target (cell-list neighbours).
+    """
+    inv_two_pi = 1.0 / TWO_PI
+    rmax = 0.0
+    for j in range(xs.size):
+        rmax = max(rmax, reach[j])
+    for i in prange(xt.size):
+        x = xt[i]
+        y = yt[i]
+        su = 0.0
+        sv = 0.0
+        cx0, cx1, cy0, cy1 = neighbors.cell_range(x, y, rmax, x0, y0, cell_size, nx, ny)
+        for cx in range(cx0, cx1 + 1):
+            for cy in range(cy0, cy1 + 1):
+                c = cx * ny + cy
+                for k in range(start[c], start[c + 1]):
+                    j = order[k]
+                    dx = x - xs[j]
+                    dy = y - ys[j]
+                    r2 = dx * dx + dy * dy
+                    if r2 > 0.0 and r2 < reach[j] * reach[j]:
+                        f = gamma[j] * (1.0 - one_minus_exp(r2 * half_inv_sigma2[j])) / r2
+                        su += f * dy
+                        sv -= f * dx
+        u[i] += su * inv_two_pi
+        v[i] += sv * inv_two_pi
+
+
+def fmm_level(tolerance):
+    """The coarsest pyfmmlib precision whose accuracy is at or below `tolerance`."""
+    for iprec, eps in FMM_LEVELS:
+        if eps <= tolerance:
+            return iprec
+    return FMM_LEVELS[-1][0]
+
+
+def point_vortex_fmm(positions, circulation, targets, tolerance):
+    """Point-vortex velocity sum_j Gamma_j / (2 pi r^2) (-dy, dx) by pyfmmlib's 2D Laplace FMM.
+
+    pyfmmlib returns the field sum_j q_j (x - x_j) / r^2, the gradient of
+    sum_j q_j log r (its sign convention), so u = -F_y / 2 pi, v = F_x / 2 pi. With
+    targets None it evaluates at the sources, leaving each source's own term out.
+    """
+    import pyfmmlib
+
+    n = positions.shape[0]
+    source = np.ascontiguousarray(positions.T)
+    charge = np.asarray(circulation, np.complex128)
+    zeros = np.zeros(n, np.complex128)
+    at_sources = targets is None
+    target = np.zeros((2, 1)) if at_sources else np.ascontiguousarray(targets.T)
+    nt = target.shape[1]
+    ier, _, fld, _, _, fldtarg, _ = pyfmmlib.lfmm2dparttarg(
+        fmm_level(tolerance), source, 1, charge, 0, zeros, np.zeros((2, n)),
+        0, 1 if at_sources else 0, 0, nt, target, 0, np.zeros(nt, np.complex128),
+        0 if at_sources else 1, np.zeros((2, nt), np.complex128), 0,
+        np.zeros((3, nt), np.complex128))
+    if ier != 0:
+        raise RuntimeError(f"pyfmmlib failed with ier = {ier}")
+    field = fld if at_sources else fldtarg
+    return -field[1].real / TWO_PI, field[0].real / TWO_PI
+
+
+def velocity_fmm(positions, gamma, sigma, targets, tolerance):
+    """Regularised velocity = point-vortex far field (FMM) + Gaussian near correction."""
+    u, v = point_vortex_fmm(positions, gamma, targets, tolerance)
+    u = np.ascontiguousarray(u)
+    v = np.ascontiguousarray(v)
+    reach = sigma * math.sqrt(2.0 * math.log(1.0 / tolerance))
+    xs = np.ascontiguousarray(positions[:, 0])
+    ys = np.ascontiguousarray(positions[:, 1])
+    tgt = positions if targets is None else targets
+    cells = neighbors.build(xs, ys, float(reach.max()))
+    near_correction(xs, ys, gamma, 0.5 / (sigma * sigma), reach,
+                    np.ascontiguousarray(tgt[:, 0]), np.ascontiguousarray(tgt[:, 1]),
+                    cells.order, cells.start, cells.origin_x, cells.origin_y, cells.cell_size,
+                    cells.nx, cells.ny, u, v)
+    # A target on a source (or two coincident blobs) makes the point-vortex sum
+    # singular there: those few points are summed directly.
+    bad = np.flatnonzero(~(np.isfinite(u) & np.isfinite(v)))
+    if bad.size:
+        ub = np.empty(bad.size)
+        vb = np.empty(bad.size)
+        velocity_direct(xs, ys, gamma, 0.5 / (sigma * sigma),
+                        np.ascontiguousarray(tgt[bad, 0]), np.ascontiguousarray(tgt[bad, 1]),
+                        ub, vb)
+        u[bad], v[bad] = ub, vb
+    return np.column_stack((u, v))
+
+
+def choose_method(method, n_sources, tolerance=1e-8):
+    """The method `auto` stands for at this blob count and tolerance."""
+    if method == "auto":
+        return "fmm" if n_sources > AUTO_CROSSOVER[fmm_level(tolerance)] else "direct"
+    return method
 
 
 def velocity_reference(positions, circulation, core_radius, targets=None, chunk=2048):
@@ -128,11 +262,30 @@ def velocity_reference(positions, circulation, core_radius, targets=None, chunk=
     return out
 
 
+def velocity_numpy(positions, circulation, core_radius, chunk=512):
+    """The sum at the blobs in chunked, vectorised NumPy: the baseline a NumPy user writes."""
+    xs, ys = positions[:, 0], positions[:, 1]
+    gamma = np.asarray(circulation, float) / TWO_PI
+    half_inv = 0.5 / np.asarray(core_radius, float) ** 2
+    out = np.empty((xs.size, 2))
+    for lo in range(0, xs.size, chunk):
+        dx = xs[lo:lo + chunk, None] - xs[None, :]
+        dy = ys[lo:lo + chunk, None] - ys[None, :]
+        r2 = dx * dx + dy * dy
+        f = -np.expm1(-r2 * half_inv)
+        np.divide(f, r2, out=f, where=r2 > 0.0)
+        f *= gamma
+        out[lo:lo + chunk, 0] = -np.einsum("ij,ij->i", f, dy)
+        out[lo:lo + chunk, 1] = np.einsum("ij,ij->i", f, dx)
+    return out
+
+
 def velocity(positions, circulation, core_radius, targets=None, method="auto", tolerance=1e-8):
     """(M, 2) velocity of the blobs at `targets` ((M, 2); None: at the blobs themselves).
 
-    method: "direct" (numba direct sum) or "auto". `tolerance` is the relative accuracy
-    asked of an approximate method; the direct sum is exact to round-off.
+    method: "direct" (numba direct sum, exact to round-off), "fmm" (pyfmmlib far field
+    plus near correction, relative accuracy `tolerance`) or "auto" (the FMM above
+    the measured crossover, AUTO_CROSSOVER).
     """
     if method not in METHODS:
         raise ValueError(f"velocity method must be one of {METHODS}, got {method!r}")
@@ -145,6 +298,11 @@ def velocity(positions, circulation, core_radius, targets=None, method="auto", t
         raise ValueError(f"targets must have shape (M, 2), got {targets.shape}")
     gamma = np.ascontiguousarray(np.broadcast_to(np.asarray(circulation, np.float64), (n,)))
     sigma = np.ascontiguousarray(np.broadcast_to(np.asarray(core_radius, np.float64), (n,)))
+    if choose_method(method, n, tolerance) == "fmm" and n > 1:
+        if not 0.0 < tolerance < 1.0:
+            raise ValueError(f"tolerance must be in (0, 1), got {tolerance}")
+        return velocity_fmm(positions, gamma, sigma, None if targets is positions else targets,
+                            tolerance)
     u = np.empty(targets.shape[0])
     v = np.empty(targets.shape[0])
     velocity_direct(np.ascontiguousarray(positions[:, 0]), np.ascontiguousarray(positions[:, 1]),

@@ -26,7 +26,18 @@ def _parser():
     run.add_argument("--force", action="store_true",
                      help="write into a non-empty folder that holds another run")
     run.add_argument("--quiet", action="store_true", help="no progress bar, warnings only")
+    bench = sub.add_parser("bench", help="time the velocity methods and a full step against N")
+    bench.add_argument("--quick", action="store_true", help="small sizes only (about a minute)")
+    bench.add_argument("--out", default="runs/bench", help="output folder (default runs/bench)")
     return parser
+
+
+def cmd_bench(args):
+    from . import bench
+
+    print(bench.run(Path(args.out), quick=args.quick))
+    print(f"wrote {args.out}")
+    return EXIT_OK
 
 
 def _overrides(pairs, source):
@@ -73,7 +84,7 @@ def main(argv=None):
 
     previous = signal.signal(signal.SIGTERM, _interrupt)
     try:
-        return {"run": cmd_run}[args.command](args)
+        return {"run": cmd_run, "bench": cmd_bench}[args.command](args)
     except SceneError as error:
         print(f"error: {error}", file=sys.stderr)
         return EXIT_INPUT

@@ -98,3 +98,41 @@ class CoreSpreading(Scheme):
 
 def get(name):
     return SCHEMES.get(name)
+
+
+def growth_on_lattice(scheme, number, integrator, n=32, steps=300, seed=0):
+    """max|Omega| after `steps` pure-diffusion steps at diffusion number nu dt / h^2 on an
+    n x n patch of the unit lattice (h = 1, nu = 1) from random circulations in [-1, 1]."""
+    i, j = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
+    positions = np.column_stack((i.ravel(), j.ravel())).astype(float)
+    sigma = np.full(n * n, scheme.scene.discretization.overlap)
+    area = np.ones(n * n)
+    state = (np.random.default_rng(seed).uniform(-1.0, 1.0, n * n),)
+
+    def rate(s, t):
+        return (scheme.rates(positions, s[0], sigma, area)[0],)
+
+    for _ in range(steps):
+        state = integrator(rate, state, 0.0, number)
+        if not np.isfinite(state[0]).all() or np.abs(state[0]).max() > 1e6:
+            return math.inf
+    return float(np.abs(state[0]).max())
+
+
+def measured_limit(scheme, integrator, tolerance=0.01, **lattice):
+    """The diffusion number at which runs on a lattice patch start to grow, by bisection
+    between stable and unstable runs (relative `tolerance`).
+
+    A run is unstable when max|Omega| ends above twice its start: without a maximum
+    principle a stable run may overshoot a little, an unstable mode grows geometrically.
+    """
+    lo, hi = 0.05, 0.1
+    while growth_on_lattice(scheme, hi, integrator, **lattice) <= 2.0:
+        lo, hi = hi, 2.0 * hi
+    while hi - lo > tolerance * lo:
+        mid = 0.5 * (lo + hi)
+        if growth_on_lattice(scheme, mid, integrator, **lattice) <= 2.0:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)

@@ -105,7 +105,7 @@ class Remesh:
 
 @dataclass(frozen=True)
 class Velocity:
-    method: str = key("auto", one_of("direct", "auto"))
+    method: str = key("auto", one_of("direct", "fmm", "auto"))
     tolerance: float = key(1e-8, lambda v: None if 0 < v < 1 else "must be in (0, 1)")
 
 

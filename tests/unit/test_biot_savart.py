@@ -39,7 +39,16 @@ def test_plain_loop_is_the_same_sum(rng):
 
 def test_vectorised_exponential_is_accurate_to_a_few_ulp():
     a = np.concatenate([np.geomspace(1e-300, 1e-3, 2000), np.linspace(1e-3, 60, 20000)])
-    got = np.array([biot_savart.one_minus_exp.py_func(x) for x in a])
+    from numba import njit
+
+    @njit
+    def evaluate(values):
+        out = np.empty_like(values)
+        for i in range(values.size):
+            out[i] = biot_savart.one_minus_exp(values[i])
+        return out
+
+    got = evaluate(a)
     exact = -np.expm1(-a)
     assert np.max(np.abs(got - exact) / exact) < 4e-16
 
@@ -82,3 +91,10 @@ def test_bad_shapes_and_methods_are_refused():
         biot_savart.velocity(np.zeros((3, 3)), 1.0, 1.0)
     with pytest.raises(ValueError, match="method"):
         biot_savart.velocity(np.zeros((3, 2)), 1.0, 1.0, method="tree")
+
+
+def test_numpy_baseline_is_the_same_sum(rng):
+    p, g, s = rng.random((500, 2)), rng.normal(size=500), np.full(500, 0.03)
+    p[1] = p[0]
+    ref = biot_savart.velocity_reference(p, g, s)
+    assert np.abs(biot_savart.velocity_numpy(p, g, s) - ref).max() <= 1e-13 * np.abs(ref).max()

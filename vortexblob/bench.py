@@ -1,0 +1,237 @@
+"""Velocity and step benchmarks: `vortexblob bench [--quick] [--out DIR]`.
+
+Every timing is the median of repeats in one process, so the ratios between methods
+are measured on the same machine state. Errors are against the direct sum on sampled
+targets. Running writes bench.csv, steps.csv and bench.md; `plot` reads only the CSV.
+"""
+
+from __future__ import annotations
+
+import csv
+import logging
+import math
+import resource
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import biot_savart
+
+log = logging.getLogger(__name__)
+
+FMM_TOLERANCES = (1e-6, 1e-8, 1e-11)
+
+
+def blob_set(n, radius=1.0, seed=0):
+    """About n blobs on a square lattice in a disc, sigma = h, carrying a Gaussian vortex."""
+    h = math.sqrt(math.pi * radius * radius / n)
+    m = int(radius / h) + 1
+    i, j = np.meshgrid(np.arange(-m, m + 1), np.arange(-m, m + 1), indexing="ij")
+    p = np.column_stack((i.ravel() * h, j.ravel() * h))
+    p = p[(p ** 2).sum(axis=1) <= radius * radius]
+    jitter = np.random.default_rng(seed).uniform(-0.1 * h, 0.1 * h, p.shape)
+    p = p + jitter
+    r2 = (p ** 2).sum(axis=1)
+    gamma = np.exp(-r2 / 0.25) * h * h / (math.pi * 0.25)
+    return p, gamma, np.full(len(gamma), h)
+
+
+def median_time(fn, repeats):
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times))
+
+
+def _direct_kernel(kernel, p, g, s):
+    xs, ys = np.ascontiguousarray(p[:, 0]), np.ascontiguousarray(p[:, 1])
+    u = np.empty(len(g))
+    v = np.empty(len(g))
+    extra = 0.5 / (s * s) if kernel is biot_savart.velocity_direct else s
+    return lambda: kernel(xs, ys, g, extra, xs, ys, u, v)
+
+
+def peak_memory_mib():
+    """Peak resident memory of this process so far (Linux reports KiB)."""
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def velocity_rows(quick):
+    direct_sizes = (1000, 4000, 16000) if quick else (1000, 2000, 4000, 8000, 16000, 32000, 64000)
+    slow_sizes = (1000, 4000) if quick else (1000, 4000, 16000)
+    fmm_sizes = (1000, 4000, 16000) if quick else \
+        (2000, 4000, 8000, 12000, 16000, 24000, 32000, 64000, 200_000, 1_000_000)
+    rows = []
+
+    def record(method, n, seconds, repeats, tolerance="", error=""):
+        rows.append({"method": method, "n": n, "tolerance": tolerance, "seconds": seconds,
+                     "repeats": repeats, "pairs_per_second": n * n / seconds,
+                     "relative_error": error, "peak_memory_mib": peak_memory_mib()})
+        log.info("%-16s N=%8d tol=%-6s %.4g s", method, n, tolerance, seconds)
+
+    warm = blob_set(200)
+    for kernel in (biot_savart.velocity_direct, biot_savart.velocity_plain,
+                   biot_savart.velocity_plain_expm1):
+        _direct_kernel(kernel, *warm)()
+    biot_savart.velocity(*warm, method="fmm")
+    for size in sorted(set(direct_sizes) | set(slow_sizes)):
+        p, g, s = blob_set(size)
+        n = len(g)
+        repeats = 3 if n <= 16000 else 2
+        if size in direct_sizes:
+            record("direct", n, median_time(_direct_kernel(biot_savart.velocity_direct, p, g, s),
+                                            repeats), repeats)
+        if size in slow_sizes:
+            record("plain_exp", n, median_time(_direct_kernel(biot_savart.velocity_plain, p, g, s),
+                                               repeats), repeats)
+            record("plain_expm1", n, median_time(
+                _direct_kernel(biot_savart.velocity_plain_expm1, p, g, s), repeats), repeats)
+            record("numpy", n, median_time(lambda: biot_savart.velocity_numpy(p, g, s),
+                                           repeats), repeats)
+    rng = np.random.default_rng(1)
+    for n in fmm_sizes:
+        p, g, s = blob_set(n)
+        n = len(g)
+        repeats = 3 if n <= 64000 else (2 if n <= 200_000 else 1)
+        sample = rng.choice(n, size=min(n, 400), replace=False)
+        exact = biot_savart.velocity(p, g, s, p[sample], method="direct")
+        scale = np.abs(exact).max()
+        for tol in FMM_TOLERANCES:
+            seconds = median_time(lambda: biot_savart.velocity(p, g, s, method="fmm",
+                                                               tolerance=tol), repeats)
+            u = biot_savart.velocity(p, g, s, method="fmm", tolerance=tol)
+            error = float(np.abs(u[sample] - exact).max() / scale)
+            record("fmm", n, seconds, repeats, tol, error)
+            bare = median_time(lambda: biot_savart.point_vortex_fmm(p, g, None, tol), repeats)
+            record("pyfmmlib_bare", n, bare, repeats, tol)
+    return rows
+
+
+def step_rows(quick):
+    """Wall time of one rk2 step (2 velocity + 2 diffusion evaluations) and one remesh."""
+    from . import scene as sc
+    from .simulation import Simulation
+
+    spacings = (0.04, 0.02) if quick else (0.04, 0.02, 0.01, 0.005)
+    rows = []
+    for h in spacings:
+        scene = sc.from_dict({
+            "name": "bench", "flow": {"viscosity": 0.01},
+            "vortices": [{"type": "lamb_oseen", "circulation": 1.0}],
+            "discretization": {"spacing": h, "threshold": 1e-8},
+            "time": {"start": 1.0, "end": 1.0 + 3 * 0.01, "dt": 0.01},
+            "remesh": {"every": 1}})
+        sim = Simulation(scene)
+        sim.advance()  # compile and warm the caches
+        sim.timers.clear()
+        t0 = time.perf_counter()
+        sim.advance()
+        total = time.perf_counter() - t0
+        rows.append({"n": len(sim.blobs), "spacing": h,
+                     "method": biot_savart.choose_method("auto", len(sim.blobs),
+                                                         scene.velocity.tolerance),
+                     "step_seconds": total, "velocity_seconds": sim.timers["velocity"],
+                     "diffusion_seconds": sim.timers["diffusion"],
+                     "remesh_seconds": sim.timers["remesh"], "peak_memory_mib": peak_memory_mib()})
+        log.info("step at N=%d: %.3g s", len(sim.blobs), total)
+    return rows
+
+
+def write_rows(path, rows):
+    with open(path, "w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=list(rows[0]), lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+def read_rows(path):
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def crossover(rows, tolerance):
+    """Smallest measured N at which the FMM is faster than the direct sum."""
+    direct = {int(r["n"]): float(r["seconds"]) for r in rows if r["method"] == "direct"}
+    fmm = {int(r["n"]): float(r["seconds"]) for r in rows
+           if r["method"] == "fmm" and float(r["tolerance"]) == tolerance}
+    # the direct sum is O(N^2): fit it to compare at every FMM size
+    ns = np.array(sorted(direct))
+    coef = np.polyfit(np.log(ns), np.log([direct[n] for n in ns]), 1)
+    faster = [n for n in sorted(fmm) if fmm[n] < math.exp(np.polyval(coef, math.log(n)))]
+    return (faster[0] if faster else None), coef
+
+
+def report(rows, steps) -> str:
+    lines = ["| method | N | tolerance | median s | repeats | pairs / s | relative error | "
+             "peak MiB |", "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        err = f"{float(r['relative_error']):.1e}" if r["relative_error"] not in ("", None) else ""
+        lines.append(f"| {r['method']} | {r['n']} | {r['tolerance']} | {float(r['seconds']):.4g} "
+                     f"| {r['repeats']} | {float(r['pairs_per_second']):.3g} | {err} | "
+                     f"{float(r['peak_memory_mib']):.0f} |")
+    by = {(r["method"], int(r["n"])): float(r["seconds"]) for r in rows if r["tolerance"] == ""}
+    lines.append("")
+    for n in sorted({n for m, n in by if m == "plain_exp"}):
+        if ("direct", n) in by:
+            lines.append(f"- N = {n}: direct is {by[('plain_exp', n)] / by[('direct', n)]:.1f}x "
+                         f"the math.exp loop, {by[('plain_expm1', n)] / by[('direct', n)]:.1f}x "
+                         f"the math.expm1 loop, {by[('numpy', n)] / by[('direct', n)]:.1f}x NumPy")
+    for tol in FMM_TOLERANCES:
+        n_cross, _ = crossover(rows, tol)
+        lines.append(f"- FMM at tolerance {tol:g} beats the direct sum from N = {n_cross}")
+        pairs = {int(r["n"]): float(r["seconds"]) for r in rows
+                 if r["method"] == "pyfmmlib_bare" and float(r["tolerance"]) == tol}
+        for r in rows:
+            if r["method"] == "fmm" and float(r["tolerance"]) == tol and int(r["n"]) in pairs \
+                    and int(r["n"]) >= 200_000:
+                lines.append(f"  - N = {r['n']}: FMM total / bare pyfmmlib = "
+                             f"{float(r['seconds']) / pairs[int(r['n'])]:.3f}")
+    lines += ["", "| N | spacing | method | step s | velocity s | diffusion s | remesh s | peak MiB |",
+              "|---|---|---|---|---|---|---|---|"]
+    for r in steps:
+        lines.append(f"| {r['n']} | {r['spacing']} | {r['method']} | "
+                     f"{float(r['step_seconds']):.3g} | {float(r['velocity_seconds']):.3g} | "
+                     f"{float(r['diffusion_seconds']):.3g} | {float(r['remesh_seconds']):.3g} | "
+                     f"{float(r['peak_memory_mib']):.0f} |")
+    return "\n".join(lines) + "\n"
+
+
+def plot(out: Path):
+    """bench_velocity.png from bench.csv."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = read_rows(out / "bench.csv")
+    fig, ax = plt.subplots(figsize=(7, 5))
+    series = {}
+    for r in rows:
+        label = r["method"] if r["tolerance"] == "" else f"{r['method']} tol {float(r['tolerance']):g}"
+        series.setdefault(label, []).append((int(r["n"]), float(r["seconds"])))
+    for label, points in sorted(series.items()):
+        n, t = zip(*sorted(points))
+        ax.loglog(n, t, "o-" if label.startswith("fmm") or label == "direct" else ".--",
+                  label=label)
+    ax.set_xlabel("N blobs")
+    ax.set_ylabel("seconds per velocity evaluation (median)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "bench_velocity.png", dpi=110)
+    plt.close(fig)
+
+
+def run(out: Path, quick=False) -> str:
+    out.mkdir(parents=True, exist_ok=True)
+    rows = velocity_rows(quick)
+    write_rows(out / "bench.csv", rows)
+    steps = step_rows(quick)
+    write_rows(out / "steps.csv", steps)
+    text = report(rows, steps)
+    (out / "bench.md").write_text(text)
+    plot(out)
+    return text
