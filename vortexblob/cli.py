@@ -94,6 +94,10 @@ def main(argv=None):
     except NumericalFailure as error:
         print(f"numerical failure: {error}", file=sys.stderr)
         return EXIT_NUMERICAL
+    except ArithmeticError as error:  # overflow or division by zero at absurd settings
+        print(f"numerical failure: {type(error).__name__}: {error}; the settings are beyond "
+              "what double precision can represent", file=sys.stderr)
+        return EXIT_NUMERICAL
     except KeyboardInterrupt:
         print("interrupted: checkpoint saved", file=sys.stderr)
         return EXIT_INTERRUPTED

@@ -204,13 +204,14 @@ def lattice(scene) -> np.ndarray:
     boxes = [(v.center, v.extent(scene, level)) for v in elements]
     lo = np.min([np.asarray(c) - r for c, r in boxes], axis=0)
     hi = np.max([np.asarray(c) + r for c, r in boxes], axis=0)
+    with np.errstate(over="ignore", invalid="ignore"):
+        span = (np.floor(hi / h) - np.floor(lo / h) + 1.0).prod()
+    if not span <= 50_000_000:
+        raise SceneError(scene.source, "discretization", "spacing",
+                         f"the lattice would need {span:.3g} points; use a larger spacing, a "
+                         "larger threshold or smaller cores")
     ilo = np.floor(lo / h).astype(int)
     ihi = np.ceil(hi / h).astype(int)
-    count = (ihi - ilo + 1)
-    if count.prod() > 50_000_000:
-        raise SceneError(scene.source, "discretization", "spacing",
-                         f"the lattice would need {count.prod():.3g} points; use a larger spacing "
-                         "or a larger threshold")
     ii, jj = np.meshgrid(np.arange(ilo[0], ihi[0] + 1), np.arange(ilo[1], ihi[1] + 1),
                          indexing="ij")
     points = np.column_stack((ii.ravel() * h, jj.ravel() * h))

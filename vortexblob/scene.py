@@ -73,7 +73,8 @@ class Flow:
 @dataclass(frozen=True)
 class Discretization:
     spacing: float = key(check=positive)
-    overlap: float = key(1.0, positive)
+    overlap: float = key(1.0, lambda v: None if 0.25 <= v <= 10.0 else
+                         "must be in [0.25, 10] (core sigma = overlap x spacing)")
     kernel: str = key("gaussian", one_of("gaussian"))
     threshold: float = key(1e-10, unit_interval)
     initialization: str = key("exact", one_of("exact", "sample"))

@@ -17,15 +17,26 @@ import numpy as np
 from . import analytic, biot_savart, diagnostics, diffusion, initial, integrators
 from . import io as vio
 from . import kernels, operators, remesh
+from .scene import SceneError
 
 log = logging.getLogger(__name__)
 
 #: Local rotation per step, dt max|omega| / 2, beyond which the advection loses accuracy.
 ROTATION_WARNING = 0.15
-#: Diffusion steps are taken at this fraction of the measured stability limit.
+#: Steps up to this fraction of the stability limit are taken as they are ...
 DIFFUSION_SAFETY = 0.9
+#: ... and beyond it, sub-steps are sized to this fraction, where every integrator still
+#: damps the fastest modes (rk2's amplification 1 - z + z^2 / 2 is 1 at the limit z = 2).
+SUBSTEP_TARGET = 0.5
 #: A circulation growing beyond this many times the initial largest one is a blow-up.
 BLOWUP_FACTOR = 10.0
+#: Total circulation drifting by more than this fraction of sum |Omega| is a failure.
+CIRCULATION_DRIFT_LIMIT = 0.05
+#: A blob farther from the reference point than this many initial extents ran away.
+RUNAWAY_FACTOR = 1e3
+#: More steps, or sub-steps per step, than this are refused as a mistake of input.
+MAX_STEPS = 100_000_000
+MAX_SUBSTEPS = 100_000
 
 
 class NumericalFailure(RuntimeError):
@@ -70,13 +81,26 @@ class Simulation:
         self.time = scene.time.start
         self.timers = Timers()
         t = scene.time
-        self.n_steps = max(1, int(math.ceil((t.end - t.start) / t.dt - 1e-9)))
+        steps = (t.end - t.start) / t.dt
+        if not steps <= MAX_STEPS:
+            raise SceneError(scene.source, "time", "dt", f"(end - start) / dt = {steps:.3g} steps "
+                             f"is more than {MAX_STEPS:.0e}; use a larger dt")
+        self.n_steps = max(1, int(math.ceil(steps - 1e-9)))
         self.substeps, self.diffusion_number, self.diffusion_limit = self._plan_diffusion()
         self.origin = diagnostics.reference_point(self.blobs)
         self.initial_invariants = diagnostics.invariants(self.blobs, self.origin)
         self.scales = diagnostics.invariant_scales(self.blobs, self.origin)
         self.max_circulation = float(np.abs(self.blobs.circulation).max(initial=0.0))
         self.rotation_per_step = self._check_rotation()
+        extent = float(np.sqrt(((self.blobs.positions - self.origin) ** 2).sum(axis=1).max(
+            initial=0.0)))
+        self.runaway_radius = RUNAWAY_FACTOR * max(extent, scene.discretization.core_radius)
+
+    def _swept(self, t):
+        """How far the free stream has carried the blobs by time t."""
+        if self.freestream is None:
+            return 0.0
+        return float(np.hypot(*self.freestream)) * (t - self.scene.time.start)
 
     # ---- physics --------------------------------------------------------------
 
@@ -98,6 +122,10 @@ class Simulation:
 
     def _rates(self, state, t):
         positions, circulation, core2 = state
+        for name, values in zip(("positions", "circulation", "core radius"), state):
+            if not np.isfinite(values).all():
+                raise NumericalFailure(f"non-finite {name} inside the step: the run blew up",
+                                       self.step_count + 1, t)
         core_radius = np.sqrt(core2)
         with self.timers("velocity"):
             u = biot_savart.velocity(positions, circulation, core_radius,
@@ -124,7 +152,12 @@ class Simulation:
                 f"diffusion number nu dt / h^2 = {number:.4g} exceeds the stability limit "
                 f"{limit:.4g} of scheme {s.scheme!r} with {s.time.integrator} at overlap "
                 f"{s.discretization.overlap:g}; lower time.dt or set diffusion.substep = true")
-        n = int(math.ceil(number / (DIFFUSION_SAFETY * limit)))
+        n = math.ceil(number / (SUBSTEP_TARGET * limit))
+        if n > MAX_SUBSTEPS:
+            raise NumericalFailure(
+                f"diffusion number nu dt / h^2 = {number:.4g} is {number / limit:.3g} times the "
+                f"stability limit {limit:.4g} of scheme {s.scheme!r}: that needs {n:.3g} "
+                "sub-steps per step; lower time.dt or coarsen the spacing")
         log.info("diffusion number %.4g exceeds %.4g x the limit %.4g of %s: %d sub-steps per "
                  "step", number, DIFFUSION_SAFETY, limit, s.scheme, n)
         return n, number, limit
@@ -146,6 +179,21 @@ class Simulation:
             if not np.all(np.isfinite(getattr(b, name))):
                 raise NumericalFailure(f"non-finite {name}: the run blew up", self.step_count,
                                        self.time)
+        total = float(b.circulation.sum())
+        drift = abs(total - self.initial_invariants["circulation"]) / self.scales["circulation"]
+        if drift > CIRCULATION_DRIFT_LIMIT:
+            raise NumericalFailure(
+                f"total circulation drifted by {drift:.3g} of sum |Omega| (bound "
+                f"{CIRCULATION_DRIFT_LIMIT:g}): the blob set is too disordered for the diffusion "
+                "scheme; remesh more often (remesh.every) or lower time.dt", self.step_count,
+                self.time)
+        if len(b):
+            far = float(np.sqrt(((b.positions - self.origin) ** 2).sum(axis=1).max()))
+            if far > self.runaway_radius + self._swept(self.time):
+                raise NumericalFailure(
+                    f"a blob ran away to distance {far:.3g} from the vortex centre (initial "
+                    f"extent {self.runaway_radius / RUNAWAY_FACTOR:.3g}): lower time.dt",
+                    self.step_count, self.time)
         biggest = float(np.abs(b.circulation).max(initial=0.0))
         if biggest > BLOWUP_FACTOR * self.max_circulation:
             raise NumericalFailure(
@@ -329,13 +377,22 @@ class Recorder:
         path = self.out / "checkpoint.npz"
         if not path.exists():
             raise FileNotFoundError(f"{path}: no checkpoint to resume from")
-        state = vio.read_checkpoint(path)
-        if str(state["scene"]) != self.scene_key:
-            raise ValueError(f"{path}: the checkpoint belongs to another case or other settings")
-        self.sim.restore(state)
-        self.rows = json.loads(str(state["rows"]))
-        self.entries = [tuple(e) for e in json.loads(str(state["entries"]))]
-        self.wall_before = float(state["wall"])
+        try:
+            state = vio.read_checkpoint(path)
+            scene = str(state["scene"])
+        except Exception as error:  # a truncated zip fails in several ways
+            raise ValueError(f"{path}: corrupt or truncated checkpoint ({error}); run again "
+                             "without --resume") from None
+        if scene != self.scene_key:
+            raise ValueError(f"{path}: the checkpoint belongs to another case or other settings; "
+                             "resume with the same case file and --set values")
+        try:
+            self.sim.restore(state)
+            self.rows = json.loads(str(state["rows"]))
+            self.entries = [tuple(e) for e in json.loads(str(state["entries"]))]
+            self.wall_before = float(state["wall"])
+        except (KeyError, ValueError) as error:
+            raise ValueError(f"{path}: incomplete checkpoint ({error})") from None
         self.resumed = True
         log.info("resumed from %s at step %d, t = %g", path, self.sim.step_count, self.sim.time)
 
