@@ -201,3 +201,30 @@ def test_too_many_steps_is_bad_input(tmp_path):
     result = vortexblob("run", CASES / "lamb_oseen.toml", "--out", tmp_path / "o",
                         "--set", "time.dt=1e-12")
     assert result.returncode == 2 and "[time] dt" in result.stderr
+
+
+MILLION = """
+import resource, sys
+import numpy as np
+from vortexblob import Simulation, scene as sc
+scene = sc.from_dict({"name": "million", "flow": {"viscosity": 0.01},
+    "vortices": [{"type": "gaussian", "circulation": 1.0, "core_radius": 0.2}],
+    "discretization": {"spacing": 0.00085, "threshold": 1e-4},
+    "time": {"end": 0.002, "dt": 0.001}, "velocity": {"tolerance": 1e-6}})
+sim = Simulation(scene)
+u = sim.velocity()
+rates, _ = sim.scheme.rates(sim.blobs.positions, sim.blobs.circulation, sim.blobs.core_radius,
+                            sim.blobs.area)
+assert np.isfinite(u).all() and np.isfinite(rates).all()
+print(len(sim.blobs), resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024 ** 2)
+"""
+
+
+def test_a_million_blobs_fit_in_bounded_memory():
+    """Lattice, FMM velocity and one diffusion evaluation of 10^6 blobs, in a fresh process."""
+    result = subprocess.run([sys.executable, "-c", MILLION], cwd=ROOT, capture_output=True,
+                            text=True, timeout=300)
+    assert result.returncode == 0, result.stderr
+    n, peak_gib = result.stdout.split()
+    assert int(n) >= 1_000_000
+    assert float(peak_gib) < 4.0
