@@ -72,10 +72,9 @@ def _element(name):
 
 @dataclass(frozen=True, kw_only=True)
 class Element:
-    """Common part of the elements: a circulation at a centre."""
+    """An initial vorticity element; subclasses say what it is and where it matters."""
 
     type: ClassVar[str]
-    circulation: float
     center: tuple[float, float] = key((0.0, 0.0))
 
     def check(self, scene):
@@ -89,6 +88,17 @@ class Element:
             out[f.name] = list(value) if isinstance(value, tuple) else value
         return out
 
+    def on_lattice(self) -> bool:
+        return True
+
+
+@dataclass(frozen=True, kw_only=True)
+class GaussianElement(Element):
+    """One or more Gaussian vortices of one core: parts() lists (circulation, centre)."""
+
+    def parts(self):
+        return [(self.circulation, self.center)]
+
     def core2(self, scene) -> float:
         """r_c^2 of the Gaussian profile at time.start."""
         raise NotImplementedError
@@ -98,25 +108,27 @@ class Element:
         return self.core2(scene) + 4.0 * scene.viscosity * (t - scene.time.start)
 
     def peak(self, scene, t) -> float:
-        return abs(self.circulation) / (math.pi * self.core2_at(scene, t))
+        return max(abs(g) for g, _ in self.parts()) / (math.pi * self.core2_at(scene, t))
+
+    def field(self, points, core2):
+        return sum(gaussian_vorticity(points, g, c, core2) for g, c in self.parts())
 
     def envelope(self, points, scene, t):
         """|omega| of the element at time t, had it only diffused."""
-        return np.abs(gaussian_vorticity(points, self.circulation, self.center,
-                                         self.core2_at(scene, t)))
+        core2 = self.core2_at(scene, t)
+        return sum(np.abs(gaussian_vorticity(points, g, c, core2)) for g, c in self.parts())
 
     def extent(self, scene, level: float) -> float:
-        """Radius beyond which the envelope stays below `level` at start and end."""
+        """Radius about `center` beyond which the envelope stays below `level` at start and end."""
         radius = 0.0
         for t in (scene.time.start, scene.time.end):
             core2 = self.core2_at(scene, t)
             ratio = self.peak(scene, t) / level
             if ratio > 1.0:
-                radius = max(radius, math.sqrt(core2 * math.log(ratio)))
+                reach = math.sqrt(core2 * math.log(ratio))
+                for _, c in self.parts():
+                    radius = max(radius, math.dist(c, self.center) + reach)
         return radius
-
-    def on_lattice(self) -> bool:
-        return True
 
     def lattice_vorticity(self, points, scene):
         """Values omega_j so that Omega_j = omega_j h^2 carry the element on the lattice."""
@@ -129,13 +141,19 @@ class Element:
                 log.warning("%s core r_c = %.3g is not wider than the blobs (sqrt(2) sigma = "
                             "%.3g): sampling it instead of deconvolving", self.type,
                             math.sqrt(core2), math.sqrt(2.0) * sigma)
-        return gaussian_vorticity(points, self.circulation, self.center, core2)
+        return self.field(points, core2)
+
+    @property
+    def deconvolved_exactly(self) -> bool:
+        return True
 
 
 @_element("lamb_oseen")
 @dataclass(frozen=True, kw_only=True)
-class LambOseen(Element):
+class LambOseen(GaussianElement):
     """omega = Gamma / (4 pi nu t) exp(-r^2 / 4 nu t) at t = time.start."""
+
+    circulation: float
 
     def check(self, scene):
         if scene.viscosity <= 0.0:
@@ -152,9 +170,10 @@ class LambOseen(Element):
 
 @_element("gaussian")
 @dataclass(frozen=True, kw_only=True)
-class Gaussian(Element):
+class Gaussian(GaussianElement):
     """omega = Gamma / (pi r_c^2) exp(-r^2 / r_c^2), r_c = core_radius."""
 
+    circulation: float
     core_radius: float = key(check=positive)
 
     def core2(self, scene):
@@ -163,8 +182,10 @@ class Gaussian(Element):
 
 @_element("point")
 @dataclass(frozen=True, kw_only=True)
-class Point(Element):
+class Point(GaussianElement):
     """A single blob of the scene's core size: a Gaussian of r_c^2 = 2 sigma^2."""
+
+    circulation: float
 
     def core2(self, scene):
         sigma = scene.discretization.core_radius
@@ -176,6 +197,99 @@ class Point(Element):
     def extent(self, scene, level):
         # Only a viscous point spreads onto lattice blobs around it.
         return super().extent(scene, level) if scene.viscosity > 0 else 0.0
+
+
+@dataclass(frozen=True, kw_only=True)
+class TwoVortices(GaussianElement):
+    """Two Gaussian vortices of core r_c, each of circulation Gamma (the second of sign
+    `second`), at center +- separation / 2 (cos angle, sin angle)."""
+
+    circulation: float
+    separation: float = key(check=positive)
+    core_radius: float = key(check=positive)
+    angle: float = 0.0
+    second: ClassVar[float] = 1.0
+
+    def parts(self):
+        half = 0.5 * self.separation
+        e = (math.cos(math.radians(self.angle)), math.sin(math.radians(self.angle)))
+        first = (self.center[0] + half * e[0], self.center[1] + half * e[1])
+        other = (self.center[0] - half * e[0], self.center[1] - half * e[1])
+        return [(self.circulation, first), (self.second * self.circulation, other)]
+
+    def core2(self, scene):
+        return self.core_radius ** 2
+
+
+@_element("pair")
+@dataclass(frozen=True, kw_only=True)
+class Pair(TwoVortices):
+    """Two like-signed Gaussian vortices: they co-rotate at Gamma / (pi b^2) (point limit)."""
+
+
+@_element("dipole")
+@dataclass(frozen=True, kw_only=True)
+class Dipole(TwoVortices):
+    """+Gamma at center + b/2 e and -Gamma at center - b/2 e, e = (cos angle, sin angle):
+    the pair translates at Gamma / (2 pi b) along (e_y, -e_x) (point limit)."""
+
+    second: ClassVar[float] = -1.0
+
+
+@_element("elliptic_patch")
+@dataclass(frozen=True, kw_only=True)
+class EllipticPatch(Element):
+    """A Kirchhoff ellipse of uniform vorticity, semi-axes (a, b) with a along `angle`
+    (degrees), its edge smoothed over `edge`: omega = omega0 (1 - tanh(d / edge)) / 2 with
+    d the (approximate) signed distance to the ellipse."""
+
+    vorticity: float
+    semi_axes: tuple[float, float]
+    angle: float = 0.0
+    edge: float = key(check=positive)
+
+    def check(self, scene):
+        if min(self.semi_axes) <= 0:
+            return "semi_axes", f"must be positive (got {list(self.semi_axes)})"
+        return None
+
+    @property
+    def circulation(self):
+        return self.vorticity * math.pi * self.semi_axes[0] * self.semi_axes[1]
+
+    def edge_at(self, scene, t):
+        return math.sqrt(self.edge ** 2 + 4.0 * scene.viscosity * (t - scene.time.start))
+
+    def field(self, points, edge):
+        a, b = self.semi_axes
+        theta = math.radians(self.angle)
+        x = points[:, 0] - self.center[0]
+        y = points[:, 1] - self.center[1]
+        xr = x * math.cos(theta) + y * math.sin(theta)
+        yr = -x * math.sin(theta) + y * math.cos(theta)
+        rho = np.sqrt((xr / a) ** 2 + (yr / b) ** 2)
+        grad = np.sqrt((xr / a ** 2) ** 2 + (yr / b ** 2) ** 2) / np.maximum(rho, 1e-300)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            d = np.where(rho < 0.5, -np.inf, (rho - 1.0) / grad)
+        return self.vorticity * 0.5 * (1.0 - np.tanh(d / edge))
+
+    def peak(self, scene, t):
+        return abs(self.vorticity)
+
+    def envelope(self, points, scene, t):
+        return np.abs(self.field(points, self.edge_at(scene, t)))
+
+    def extent(self, scene, level):
+        edge = max(self.edge_at(scene, t) for t in (scene.time.start, scene.time.end))
+        return max(self.semi_axes) + edge * (1.0 + 0.5 * math.log(max(self.peak(scene, 0) / level,
+                                                                      1.0)))
+
+    def lattice_vorticity(self, points, scene):
+        return self.field(points, self.edge)
+
+    @property
+    def deconvolved_exactly(self) -> bool:
+        return False
 
 
 def build_element(entry, source: str, where: str):
@@ -199,6 +313,9 @@ def lattice(scene) -> np.ndarray:
     if not any(v.on_lattice() for v in scene.vortices) and scene.viscosity == 0:
         return np.zeros((0, 2))
     peak = max(v.peak(scene, scene.time.start) for v in scene.vortices)
+    if not peak > 0:
+        raise SceneError(scene.source, "vortices[0]", "circulation",
+                         "every vortex has zero strength: there is nothing to simulate")
     # A threshold of 0 keeps everything above double precision's reach.
     level = max(scene.discretization.threshold, 1e-17) * peak
     boxes = [(v.center, v.extent(scene, level)) for v in elements]
@@ -228,10 +345,14 @@ def make_blobs(scene) -> Blobs:
     sigma = scene.discretization.core_radius
     points = lattice(scene)
     omega = np.zeros(points.shape[0])
+    sampled = np.zeros(points.shape[0])
     for v in scene.vortices:
         if v.on_lattice():
-            omega += v.lattice_vorticity(points, scene)
-    circulation = omega * h * h
+            target = sampled if not v.deconvolved_exactly else omega
+            target += v.lattice_vorticity(points, scene)
+    circulation = (omega + sampled) * h * h
+    if scene.discretization.initialization == "exact" and np.any(sampled):
+        circulation = deconvolve(points, circulation, omega + sampled, h, sigma)
     singles = [v for v in scene.vortices if not v.on_lattice()]
     if singles:
         points = np.vstack([points, [v.center for v in singles]])
@@ -242,7 +363,24 @@ def make_blobs(scene) -> Blobs:
                  np.full(n, h * h))
 
 
+#: Van Cittert iterations that make the blob sum reproduce a sampled field.
+DECONVOLUTION_ITERATIONS = 3
+
+
+def deconvolve(points, circulation, omega, spacing, sigma, iterations=DECONVOLUTION_ITERATIONS):
+    """Omega <- Omega + h^2 (omega - sum_j w(x - x_j) Omega_j) at the lattice points: each
+    iteration multiplies the smoothing error of mode q by 1 - exp(-sigma^2 q^2 / 2)."""
+    from .operators import blob_field
+
+    core = np.full(points.shape[0], sigma)
+    for _ in range(iterations):
+        field, _ = blob_field(points, points, circulation, core)
+        circulation = circulation + spacing * spacing * (omega - field)
+    return circulation
+
+
 def is_axisymmetric(scene) -> bool:
-    """All elements are Gaussian and share one centre: the flow is a pure rotation."""
+    """All elements are single Gaussians and share one centre: the flow is a pure rotation."""
     c0 = scene.vortices[0].center
-    return all(tuple(v.center) == tuple(c0) for v in scene.vortices)
+    return all(type(v) in (LambOseen, Gaussian, Point) and tuple(v.center) == tuple(c0)
+               for v in scene.vortices)

@@ -31,6 +31,8 @@ def run_figures(sim, rows, out: Path):
         history_figure(plt, sim, rows, out / "history.png")
         if sim.solution is not None:
             profile_figure(plt, sim, out / "profile.png")
+        if sim.theory is not None:
+            trajectory_figure(plt, sim, rows, out / "trajectories.png")
     finally:
         plt.close("all")
 
@@ -127,5 +129,31 @@ def profile_figure(plt, sim, path):
     ax.set_ylabel("vorticity")
     ax.set_title(f"radial profile, t = {sim.time:.4g}")
     ax.legend()
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def trajectory_figure(plt, sim, rows, path):
+    """Each vortex's centroid over time, and the measured quantity against its theory."""
+    theory = sim.theory
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    k = 1
+    while f"vortex{k}_x" in rows[0]:
+        x = [float(r[f"vortex{k}_x"]) for r in rows]
+        y = [float(r[f"vortex{k}_y"]) for r in rows]
+        axes[0].plot(x, y, "-", label=f"vortex {k}")
+        axes[0].plot(x[0], y[0], "ko", ms=3)
+        k += 1
+    axes[0].set_aspect("equal")
+    axes[0].set_title("centroid trajectories")
+    axes[0].legend()
+    t = np.array([float(r["t"]) for r in rows])
+    y = np.array([float(r[theory.column]) for r in rows])
+    axes[1].plot(t, y, "o", ms=3, label="measured")
+    axes[1].plot(t, y[0] + theory.expected * (t - t[0]), "k--", label="theory")
+    axes[1].set_xlabel("t")
+    axes[1].set_ylabel(theory.column)
+    axes[1].set_title(theory.quantity)
+    axes[1].legend()
     fig.tight_layout()
     _save(fig, path)

@@ -75,6 +75,7 @@ class Simulation:
         self.integrator = integrators.get(scene.time.integrator)
         self.scheme = diffusion.get(scene.scheme)(scene)
         self.solution = analytic.solution(scene)
+        self.theory = analytic.theory(scene)
         self.freestream = np.asarray(scene.flow.freestream, float) if scene.flow.has_freestream \
             else None
         self.step_count = 0
@@ -252,13 +253,29 @@ class Simulation:
         out["particle_l2"] = particle["l2"]
         return out
 
-    def diagnostics_row(self, wall):
+    def diagnostics_row(self, wall, previous=None):
+        """One row of diagnostics.csv; `previous` is the row before (for unwrapped angles)."""
         row = {"t": self.time, "step": self.step_count, "n_blobs": len(self.blobs)}
         row.update(diagnostics.invariants(self.blobs, self.origin))
         e = self.errors()
         row["error_l2"], row["error_linf"] = e["l2"], e["linf"]
         row["wall_seconds"] = wall
+        if self.theory is not None:
+            last = None if previous is None else float(previous[self.theory.column])
+            value, centroids = self.theory.observe(self.blobs, last)
+            row[self.theory.column] = value
+            for k, c in enumerate(centroids, start=1):
+                row[f"vortex{k}_x"], row[f"vortex{k}_y"] = float(c[0]), float(c[1])
         return row
+
+    def columns(self):
+        if self.theory is None:
+            return vio.DIAGNOSTIC_COLUMNS
+        count = 1 if isinstance(self.theory, analytic.EllipseRotation) else 2
+        extra = [self.theory.column]
+        for k in range(1, count + 1):
+            extra += [f"vortex{k}_x", f"vortex{k}_y"]
+        return vio.DIAGNOSTIC_COLUMNS + tuple(extra)
 
     def invariant_report(self) -> dict:
         s = self.scene
@@ -407,8 +424,8 @@ class Recorder:
             "vorticity": sim.vorticity(b.positions)})
         self.entries = [e for e in self.entries if e[0] != sim.time] + [(sim.time, name)]
         vio.write_pvd(self.out / "particles.pvd", self.entries)
-        self.rows.append(sim.diagnostics_row(wall))
-        vio.write_csv(self.out / "diagnostics.csv", self.rows)
+        self.rows.append(sim.diagnostics_row(wall, self.rows[-1] if self.rows else None))
+        vio.write_csv(self.out / "diagnostics.csv", self.rows, sim.columns())
 
     def checkpoint(self, wall):
         vio.write_checkpoint(self.out / "checkpoint.npz", **self.sim.state(),
@@ -416,6 +433,8 @@ class Recorder:
                              entries=np.str_(json.dumps(self.entries)), wall=np.float64(wall))
 
     def finish(self, summary):
+        if self.sim.theory is not None:
+            summary["theory"] = self.sim.theory.report(self.rows)
         vio.write_json(self.out / "summary.json", summary)
         from . import plotting
 
@@ -444,7 +463,7 @@ def prepare_folder(out: Path, scene, resume: bool, force: bool):
 
 
 OUTPUTS = ("summary.json", "diagnostics.csv", "particles.pvd", "particles", "checkpoint.npz",
-           "run.json", "vorticity.png", "history.png", "profile.png")
+           "run.json", "vorticity.png", "history.png", "profile.png", "trajectories.png")
 
 
 def _clear(out: Path):
