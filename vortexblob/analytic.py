@@ -85,14 +85,32 @@ def centroid(positions, weights):
     return (positions * weights[:, None]).sum(axis=0) / weights.sum()
 
 
+def previous_value(row, column):
+    return None if row is None else float(row[column])
+
+
+def halves(blobs, weights, center, axis, row):
+    """Centroids of the blobs on either side of the line through `center` normal to `axis`,
+    the first being the one nearer to the previous row's vortex 1 (labels stay put)."""
+    side = (blobs.positions - center) @ axis > 0
+    first = centroid(blobs.positions[side], weights[side])
+    second = centroid(blobs.positions[~side], weights[~side])
+    if row is not None:
+        last = np.array([float(row["vortex1_x"]), float(row["vortex1_y"])])
+        if np.hypot(*(second - last)) < np.hypot(*(first - last)):
+            first, second = second, first
+    return [first, second]
+
+
 class Theory:
     """A scene's measured quantity: `observe` gives the per-output observable and the
-    centroids of its vortices, `measure` fits the quantity from the stored rows."""
+    centroids of its vortices (from the state and the previous row, None at the first),
+    `measure` fits the quantity from the stored rows."""
 
     quantity = ""
     column = ""
 
-    def observe(self, blobs, previous):
+    def observe(self, sim, previous):
         raise NotImplementedError
 
     def measure(self, rows):
@@ -119,14 +137,14 @@ class PairRotation(Theory):
         self.expected = element.circulation / (math.pi * element.separation ** 2)
         self.sign = math.copysign(1.0, element.circulation)
 
-    def observe(self, blobs, previous):
+    def observe(self, sim, previous):
+        blobs = sim.blobs
         w = np.abs(blobs.circulation)
         c = centroid(blobs.positions, w)
-        angle = unwrap(orientation(blobs.positions, w, c), previous, math.pi)
+        angle = unwrap(orientation(blobs.positions, w, c), previous_value(previous, self.column),
+                       math.pi)
         e = np.array([math.cos(angle), math.sin(angle)])
-        side = (blobs.positions - c) @ e > 0
-        return angle, [centroid(blobs.positions[side], w[side]),
-                       centroid(blobs.positions[~side], w[~side])]
+        return angle, halves(blobs, w, c, e, previous)
 
 
 class DipoleTranslation(Theory):
@@ -142,7 +160,8 @@ class DipoleTranslation(Theory):
         self.direction = sign * np.array([math.sin(theta), -math.cos(theta)])
         self.start = np.asarray(element.center, float)
 
-    def observe(self, blobs, previous):
+    def observe(self, sim, previous):
+        blobs = sim.blobs
         g = blobs.circulation
         plus = centroid(blobs.positions[g > 0], g[g > 0])
         minus = centroid(blobs.positions[g < 0], -g[g < 0])
@@ -161,10 +180,71 @@ class EllipseRotation(Theory):
         a, b = element.semi_axes
         self.expected = element.vorticity * a * b / (a + b) ** 2
 
-    def observe(self, blobs, previous):
+    def observe(self, sim, previous):
+        blobs = sim.blobs
         w = np.abs(blobs.circulation)
         c = centroid(blobs.positions, w)
-        return unwrap(orientation(blobs.positions, w, c), previous, math.pi), [c]
+        return unwrap(orientation(blobs.positions, w, c), previous_value(previous, self.column),
+                      math.pi), [c]
+
+
+class PairMerger(Theory):
+    """Two like-signed Gaussian vortices spread at fixed separation b0 until their core
+    a = sqrt(a0^2 + 4 nu t) reaches about 0.22 b0 (Le Dizes & Verga 2002; Meunier et al.
+    2002 find 0.24 with the same core), then merge convectively.
+
+    The separation b is the distance between the two maxima of the blob vorticity along
+    the pair's principal axis (0 once a single maximum is left: merged). Merging sets in
+    at the first output where b < ONSET b0; the ratio reported is a / b0 there.
+    """
+
+    quantity = "core size / separation at the onset of merging"
+    column = "separation"
+    ONSET = 0.98
+    expected = 0.22
+
+    def __init__(self, element, scene):
+        self.b0 = element.separation
+        self.core2 = element.core_radius ** 2
+        self.viscosity = scene.viscosity
+        self.start = scene.time.start
+
+    def observe(self, sim, previous):
+        blobs = sim.blobs
+        w = np.abs(blobs.circulation)
+        c = centroid(blobs.positions, w)
+        angle = orientation(blobs.positions, w, c)
+        e = np.array([math.cos(angle), math.sin(angle)])
+        s = np.linspace(-1.5 * self.b0, 1.5 * self.b0, 601)
+        omega = np.abs(sim.vorticity(c + s[:, None] * e))
+        peaks = np.flatnonzero((omega[1:-1] > omega[:-2]) & (omega[1:-1] >= omega[2:])) + 1
+        peaks = peaks[omega[peaks] > 0.1 * omega.max()]
+        separation = float(s[peaks[-1]] - s[peaks[0]]) if peaks.size >= 2 else 0.0
+        return separation, halves(blobs, w, c, e, previous)
+
+    def merged(self, rows):
+        for r in rows:
+            if float(r[self.column]) == 0.0:
+                return float(r["t"])
+        return None
+
+    def onset(self, rows):
+        for r in rows:
+            if float(r[self.column]) < self.ONSET * self.b0:
+                return float(r["t"])
+        return None
+
+    def measure(self, rows):
+        t = self.onset(rows)
+        if t is None:
+            return None
+        return math.sqrt(self.core2 + 4.0 * self.viscosity * (t - self.start)) / self.b0
+
+    def report(self, rows):
+        out = super().report(rows)
+        out["onset_time"] = self.onset(rows)
+        out["merged_time"] = self.merged(rows)
+        return out
 
 
 def theory(scene):
@@ -174,8 +254,8 @@ def theory(scene):
     if len(scene.vortices) != 1 or scene.flow.has_freestream:
         return None
     (element,) = scene.vortices
-    if isinstance(element, Pair) and scene.viscosity == 0.0:
-        return PairRotation(element)
+    if isinstance(element, Pair):
+        return PairRotation(element) if scene.viscosity == 0.0 else PairMerger(element, scene)
     if isinstance(element, Dipole) and scene.viscosity == 0.0:
         return DipoleTranslation(element)
     if isinstance(element, EllipticPatch) and scene.viscosity == 0.0:

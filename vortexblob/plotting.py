@@ -150,7 +150,12 @@ def trajectory_figure(plt, sim, rows, path):
     t = np.array([float(r["t"]) for r in rows])
     y = np.array([float(r[theory.column]) for r in rows])
     axes[1].plot(t, y, "o", ms=3, label="measured")
-    axes[1].plot(t, y[0] + theory.expected * (t - t[0]), "k--", label="theory")
+    if hasattr(theory, "onset"):
+        onset = theory.onset(rows)
+        if onset is not None:
+            axes[1].axvline(onset, color="k", ls="--", label="onset of merging")
+    else:
+        axes[1].plot(t, y[0] + theory.expected * (t - t[0]), "k--", label="theory")
     axes[1].set_xlabel("t")
     axes[1].set_ylabel(theory.column)
     axes[1].set_title(theory.quantity)

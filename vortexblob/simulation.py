@@ -261,8 +261,7 @@ class Simulation:
         row["error_l2"], row["error_linf"] = e["l2"], e["linf"]
         row["wall_seconds"] = wall
         if self.theory is not None:
-            last = None if previous is None else float(previous[self.theory.column])
-            value, centroids = self.theory.observe(self.blobs, last)
+            value, centroids = self.theory.observe(self, previous)
             row[self.theory.column] = value
             for k, c in enumerate(centroids, start=1):
                 row[f"vortex{k}_x"], row[f"vortex{k}_y"] = float(c[0]), float(c[1])

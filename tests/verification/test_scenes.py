@@ -70,3 +70,18 @@ def test_freestream_carries_the_lamb_oseen_error_along(tmp_path):
         drift * c[1], rel=0.05)
     assert inv["impulse_y"]["final"] - inv["impulse_y"]["expected"] == pytest.approx(
         -drift * c[0], rel=0.05)
+
+
+def test_viscous_pair_merges_near_the_critical_core_ratio(tmp_path):
+    """Re = |Gamma| / nu = 1000 as in the shipped case, other circulation and separation:
+    time scales as b0^2 / Gamma. Critical a / b0: 0.22 (Le Dizes & Verga 2002) to 0.24
+    (Meunier et al. 2002)."""
+    gamma, b0 = -1.5, 0.8
+    scale = b0 ** 2 / abs(gamma)
+    vortex = {"type": "pair", "circulation": gamma, "center": [0.0, 0.0], "separation": b0,
+              "core_radius": 0.2 * b0}
+    summary, _ = run(tmp_path, vortex, spacing=0.05 * b0, end=12.0 * scale, dt=0.03 * scale,
+                     flow={"viscosity": abs(gamma) / 1000.0})
+    t = summary["theory"]
+    assert 0.2 < t["measured"] < 0.28
+    assert t["onset_time"] < t["merged_time"] <= 12.0 * scale
