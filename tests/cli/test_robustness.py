@@ -228,3 +228,20 @@ def test_a_million_blobs_fit_in_bounded_memory():
     n, peak_gib = result.stdout.split()
     assert int(n) >= 1_000_000
     assert float(peak_gib) < 4.0
+
+
+def test_a_time_step_far_below_the_limits_adds_no_round_off():
+    """dt = 1e-6, a diffusion number of 6e-6: ten rk2 steps land where one rk4 step of
+    1e-5 does, with the same total circulation (its 3e-11 drift is the scheme's on a
+    finite lattice, not round-off)."""
+    small = Simulation(lamb_oseen_scene(h=0.04, dt=1e-6, end=1.0 + 1e-5, remesh=0))
+    small.run()
+    assert small.step_count == 10
+    one = Simulation(lamb_oseen_scene(h=0.04, dt=1e-5, end=1.0 + 1e-5, remesh=0,
+                                      integrator="rk4"))
+    one.run()
+    scale = np.abs(one.blobs.circulation).max()
+    assert np.abs(small.blobs.circulation - one.blobs.circulation).max() < 1e-12 * scale
+    assert np.abs(small.blobs.positions - one.blobs.positions).max() < 1e-12
+    drift = [s.invariant_report()["circulation"]["relative_error"] for s in (small, one)]
+    assert drift[0] == pytest.approx(drift[1], rel=1e-3)
