@@ -84,6 +84,11 @@ def velocity_rows(quick):
         if size in direct_sizes:
             record("direct", n, median_time(_direct_kernel(biot_savart.velocity_direct, p, g, s),
                                             repeats), repeats)
+            exact = biot_savart.velocity(p, g, s, method="direct")
+            single = biot_savart.velocity(p, g, s, method="direct", precision="float32")
+            record("direct_float32", n, median_time(lambda: biot_savart.velocity(
+                p, g, s, method="direct", precision="float32"), repeats), repeats,
+                error=float(np.abs(single - exact).max() / np.abs(exact).max()))
         if size in slow_sizes:
             record("plain_exp", n, median_time(_direct_kernel(biot_savart.velocity_plain, p, g, s),
                                                repeats), repeats)

@@ -77,6 +77,65 @@ def one_minus_exp(a):
     return (1.0 - p) + p * q
 
 
+@intrinsic
+def _as_float32(typingctx, bits):
+    """Reinterpret the bits of an int32 as a float32."""
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], ir.FloatType())
+
+    return types.float32(types.int32), codegen
+
+
+_C32 = [np.float32(c) for c in _C[:8]]
+F1, F2, F3, F4, F5, F6, F7, F8 = _C32
+F_INV_LN2 = np.float32(INV_LN2)
+F_LN2 = np.float32(math.log(2.0))
+
+
+@njit(inline="always", cache=True)
+def one_minus_exp32(a):
+    """1 - exp(-a) in float32 arithmetic: the same reduction, Taylor to r^8, a <= 20."""
+    a = min(a, np.float32(20.0))
+    k = np.float32(math.floor(a * F_INV_LN2 + np.float32(0.5)))
+    r = a - k * F_LN2
+    q = F8
+    q = q * r + F7
+    q = q * r + F6
+    q = q * r + F5
+    q = q * r + F4
+    q = q * r + F3
+    q = q * r + F2
+    q = q * r + F1
+    q = q * r
+    p = _as_float32((np.int32(127) - np.int32(k)) << np.int32(23))
+    return (np.float32(1.0) - p) + p * q
+
+
+@njit(parallel=True, fastmath={"reassoc", "contract"}, cache=True)
+def velocity_direct32(xs, ys, gamma, half_inv_sigma2, xt, yt, u, v):
+    """The direct sum with float32 storage and pair arithmetic, float64 accumulation.
+
+    Coordinates should be relative to a nearby centre, so that float32 keeps the
+    separations of close pairs.
+    """
+    inv_two_pi = 1.0 / TWO_PI
+    for i in prange(xt.size):
+        x = xt[i]
+        y = yt[i]
+        su = 0.0
+        sv = 0.0
+        for j in range(xs.size):
+            dx = x - xs[j]
+            dy = y - ys[j]
+            r2 = dx * dx + dy * dy
+            f = gamma[j] * one_minus_exp32(r2 * half_inv_sigma2[j]) / r2 \
+                if r2 > np.float32(0.0) else np.float32(0.0)
+            su -= np.float64(f * dy)
+            sv += np.float64(f * dx)
+        u[i] = su * inv_two_pi
+        v[i] = sv * inv_two_pi
+
+
 @njit(parallel=True, fastmath={"reassoc", "contract"}, cache=True)
 def velocity_direct(xs, ys, gamma, half_inv_sigma2, xt, yt, u, v):
     """Eq. 38 volume term at the targets, O(Ns Nt), with a vectorised exponential.
@@ -280,15 +339,40 @@ def velocity_numpy(positions, circulation, core_radius, chunk=512):
     return out
 
 
-def velocity(positions, circulation, core_radius, targets=None, method="auto", tolerance=1e-8):
+PRECISIONS = ("float64", "float32")
+
+
+def _direct(positions, gamma, sigma, targets, precision):
+    u = np.empty(targets.shape[0])
+    v = np.empty(targets.shape[0])
+    if precision == "float32":
+        center = positions.mean(axis=0) if positions.shape[0] else np.zeros(2)
+        f32 = lambda a: np.ascontiguousarray(a, dtype=np.float32)  # noqa: E731
+        p = positions - center
+        t = targets - center
+        velocity_direct32(f32(p[:, 0]), f32(p[:, 1]), f32(gamma), f32(0.5 / (sigma * sigma)),
+                          f32(t[:, 0]), f32(t[:, 1]), u, v)
+    else:
+        velocity_direct(np.ascontiguousarray(positions[:, 0]),
+                        np.ascontiguousarray(positions[:, 1]), gamma, 0.5 / (sigma * sigma),
+                        np.ascontiguousarray(targets[:, 0]), np.ascontiguousarray(targets[:, 1]),
+                        u, v)
+    return np.column_stack((u, v))
+
+
+def velocity(positions, circulation, core_radius, targets=None, method="auto", tolerance=1e-8,
+             precision="float64"):
     """(M, 2) velocity of the blobs at `targets` ((M, 2); None: at the blobs themselves).
 
     method: "direct" (numba direct sum, exact to round-off), "fmm" (pyfmmlib far field
     plus near correction, relative accuracy `tolerance`) or "auto" (the FMM above
-    the measured crossover, AUTO_CROSSOVER).
+    the measured crossover, AUTO_CROSSOVER). precision "float32" runs the direct sum in
+    float32 storage and pair arithmetic with float64 sums (relative error about 1e-7).
     """
     if method not in METHODS:
         raise ValueError(f"velocity method must be one of {METHODS}, got {method!r}")
+    if precision not in PRECISIONS:
+        raise ValueError(f"precision must be one of {PRECISIONS}, got {precision!r}")
     positions = np.asarray(positions, dtype=np.float64)
     if positions.ndim != 2 or positions.shape[1] != 2:
         raise ValueError(f"positions must have shape (N, 2), got {positions.shape}")
@@ -303,9 +387,4 @@ def velocity(positions, circulation, core_radius, targets=None, method="auto", t
             raise ValueError(f"tolerance must be in (0, 1), got {tolerance}")
         return velocity_fmm(positions, gamma, sigma, None if targets is positions else targets,
                             tolerance)
-    u = np.empty(targets.shape[0])
-    v = np.empty(targets.shape[0])
-    velocity_direct(np.ascontiguousarray(positions[:, 0]), np.ascontiguousarray(positions[:, 1]),
-                    gamma, 0.5 / (sigma * sigma), np.ascontiguousarray(targets[:, 0]),
-                    np.ascontiguousarray(targets[:, 1]), u, v)
-    return np.column_stack((u, v))
+    return _direct(positions, gamma, sigma, targets, precision)

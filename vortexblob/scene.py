@@ -108,6 +108,7 @@ class Remesh:
 class Velocity:
     method: str = key("auto", one_of("direct", "fmm", "auto"))
     tolerance: float = key(1e-8, lambda v: None if 0 < v < 1 else "must be in (0, 1)")
+    precision: str = key("float64", one_of("float64", "float32"))
 
 
 @dataclass(frozen=True)

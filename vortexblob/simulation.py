@@ -110,7 +110,7 @@ class Simulation:
         b = self.blobs
         v = self.scene.velocity
         u = biot_savart.velocity(b.positions, b.circulation, b.core_radius, points,
-                                 method=v.method, tolerance=v.tolerance)
+                                 method=v.method, tolerance=v.tolerance, precision=v.precision)
         return u if self.freestream is None else u + self.freestream
 
     def vorticity(self, points):
@@ -129,9 +129,9 @@ class Simulation:
                                        self.step_count + 1, t)
         core_radius = np.sqrt(core2)
         with self.timers("velocity"):
-            u = biot_savart.velocity(positions, circulation, core_radius,
-                                     method=self.scene.velocity.method,
-                                     tolerance=self.scene.velocity.tolerance)
+            v = self.scene.velocity
+            u = biot_savart.velocity(positions, circulation, core_radius, method=v.method,
+                                     tolerance=v.tolerance, precision=v.precision)
             if self.freestream is not None:
                 u += self.freestream
         with self.timers("diffusion"):

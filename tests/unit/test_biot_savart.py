@@ -98,3 +98,20 @@ def test_numpy_baseline_is_the_same_sum(rng):
     p[1] = p[0]
     ref = biot_savart.velocity_reference(p, g, s)
     assert np.abs(biot_savart.velocity_numpy(p, g, s) - ref).max() <= 1e-13 * np.abs(ref).max()
+
+
+def test_float32_storage_keeps_1e_6_accuracy_far_from_the_origin(rng):
+    p = rng.normal(0.0, 0.3, (3000, 2)) + [1e4, -1e4]
+    g, s = rng.normal(size=3000), np.full(3000, 0.01)
+    p[1] = p[0]
+    ref = biot_savart.velocity_reference(p, g, s, p[:300])
+    u = biot_savart.velocity(p, g, s, method="direct", precision="float32")
+    assert np.abs(u[:300] - ref).max() <= 1e-6 * np.abs(ref).max()
+    assert np.all(np.isfinite(u))
+    before = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = biot_savart.velocity(p, g, s, method="direct", precision="float32")
+    finally:
+        numba.set_num_threads(before)
+    assert np.array_equal(one, u)

@@ -1,0 +1,39 @@
+"""The benchmark's bookkeeping (the timings themselves are not asserted)."""
+
+import numpy as np
+
+from vortexblob import bench
+
+
+def synthetic_rows():
+    rows = []
+    for n in (1000, 4000, 16000, 64000):
+        rows.append({"method": "direct", "n": n, "tolerance": "", "seconds": 1e-9 * n * n,
+                     "repeats": 3, "pairs_per_second": 1e9, "relative_error": "",
+                     "peak_memory_mib": 100.0})
+        for name in ("plain_exp", "plain_expm1", "numpy"):
+            rows.append({"method": name, "n": n, "tolerance": "", "seconds": 1e-8 * n * n,
+                         "repeats": 3, "pairs_per_second": 1e8, "relative_error": "",
+                         "peak_memory_mib": 100.0})
+        for tol in bench.FMM_TOLERANCES:
+            for name in ("fmm", "pyfmmlib_bare"):
+                rows.append({"method": name, "n": n, "tolerance": tol, "seconds": 1e-5 * n,
+                             "repeats": 3, "pairs_per_second": 1.0, "relative_error": 1e-9,
+                             "peak_memory_mib": 100.0})
+    return rows
+
+
+def test_crossover_is_where_the_fmm_line_crosses_the_direct_one():
+    # direct 1e-9 N^2 against fmm 1e-5 N: they cross at N = 1e4
+    n, coef = bench.crossover(synthetic_rows(), bench.FMM_TOLERANCES[0])
+    assert n == 16000
+    assert abs(coef[0] - 2.0) < 1e-9
+
+
+def test_report_and_plot_read_only_the_stored_rows(tmp_path):
+    rows = synthetic_rows()
+    bench.write_rows(tmp_path / "bench.csv", rows)
+    text = bench.report(bench.read_rows(tmp_path / "bench.csv"), [])
+    assert "direct is 10.0x the math.exp loop" in text
+    bench.plot(tmp_path)
+    assert (tmp_path / "bench_velocity.png").stat().st_size > 0
