@@ -46,12 +46,12 @@ def median_time(fn, repeats):
     return float(np.median(times))
 
 
-def _direct_kernel(kernel, p, g, s):
+def _direct_kernel(kernel, p, g, s, *flags):
     xs, ys = np.ascontiguousarray(p[:, 0]), np.ascontiguousarray(p[:, 1])
     u = np.empty(len(g))
     v = np.empty(len(g))
     extra = 0.5 / (s * s) if kernel is biot_savart.velocity_direct else s
-    return lambda: kernel(xs, ys, g, extra, xs, ys, u, v)
+    return lambda: kernel(xs, ys, g, extra, xs, ys, u, v, *flags)
 
 
 def peak_memory_mib():
@@ -73,9 +73,9 @@ def velocity_rows(quick):
         log.info("%-16s N=%8d tol=%-6s %.4g s", method, n, tolerance, seconds)
 
     warm = blob_set(200)
-    for kernel in (biot_savart.velocity_direct, biot_savart.velocity_plain,
-                   biot_savart.velocity_plain_expm1):
-        _direct_kernel(kernel, *warm)()
+    for kernel, flags in ((biot_savart.velocity_direct, ()), (biot_savart.velocity_plain, ()),
+                          (biot_savart.velocity_plain, (True,))):
+        _direct_kernel(kernel, *warm, *flags)()
     biot_savart.velocity(*warm, method="fmm")
     for size in sorted(set(direct_sizes) | set(slow_sizes)):
         p, g, s = blob_set(size)
@@ -93,7 +93,7 @@ def velocity_rows(quick):
             record("plain_exp", n, median_time(_direct_kernel(biot_savart.velocity_plain, p, g, s),
                                                repeats), repeats)
             record("plain_expm1", n, median_time(
-                _direct_kernel(biot_savart.velocity_plain_expm1, p, g, s), repeats), repeats)
+                _direct_kernel(biot_savart.velocity_plain, p, g, s, True), repeats), repeats)
             record("numpy", n, median_time(lambda: biot_savart.velocity_numpy(p, g, s),
                                            repeats), repeats)
     rng = np.random.default_rng(1)

@@ -161,8 +161,9 @@ def velocity_direct(xs, ys, gamma, half_inv_sigma2, xt, yt, u, v):
 
 
 @njit(parallel=True, cache=True)
-def velocity_plain(xs, ys, gamma, sigma, xt, yt, u, v):
-    """The same sum around math.exp: the scalar loop LLVM does not vectorise (a baseline)."""
+def velocity_plain(xs, ys, gamma, sigma, xt, yt, u, v, use_expm1=False):
+    """The same sum around math.exp (or math.expm1): the scalar loops LLVM does not
+    vectorise, kept as baselines."""
     inv_two_pi = 1.0 / TWO_PI
     for i in prange(xt.size):
         su = 0.0
@@ -172,26 +173,9 @@ def velocity_plain(xs, ys, gamma, sigma, xt, yt, u, v):
             dy = yt[i] - ys[j]
             r2 = dx * dx + dy * dy
             if r2 > 0.0:
-                f = gamma[j] * (1.0 - math.exp(-0.5 * r2 / (sigma[j] * sigma[j]))) / r2
-                su -= f * dy
-                sv += f * dx
-        u[i] = su * inv_two_pi
-        v[i] = sv * inv_two_pi
-
-
-@njit(parallel=True, cache=True)
-def velocity_plain_expm1(xs, ys, gamma, sigma, xt, yt, u, v):
-    """The plain loop around math.expm1 (accurate as r -> 0, and scalar too)."""
-    inv_two_pi = 1.0 / TWO_PI
-    for i in prange(xt.size):
-        su = 0.0
-        sv = 0.0
-        for j in range(xs.size):
-            dx = xt[i] - xs[j]
-            dy = yt[i] - ys[j]
-            r2 = dx * dx + dy * dy
-            if r2 > 0.0:
-                f = gamma[j] * -math.expm1(-0.5 * r2 / (sigma[j] * sigma[j])) / r2
+                a = 0.5 * r2 / (sigma[j] * sigma[j])
+                num = -math.expm1(-a) if use_expm1 else 1.0 - math.exp(-a)
+                f = gamma[j] * num / r2
                 su -= f * dy
                 sv += f * dx
         u[i] = su * inv_two_pi
