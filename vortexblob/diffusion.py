@@ -18,21 +18,37 @@ SCHEMES = Registry("diffusion scheme")
 register = SCHEMES.register
 
 
-@functools.lru_cache(maxsize=64)
-def sph_symbol_max(overlap: float, kernel_name: str = "gaussian", samples: int = 97) -> float:
-    """max over wavenumbers q of |sum_n h^2 lap w(n h; sigma) cos(q . n h)| h^2 on the
-    infinite square lattice (units h = 1, sigma = overlap): the spectral radius of
-    the `sph` operator, Eq. 26 with rho -> omega, M -> Omega."""
-    kernel = kernels.get(kernel_name)
-    reach = int(math.ceil(kernel.radius() * overlap))
+def lattice_symbol_max(weight, reach, exchange=False, samples=97) -> float:
+    """max over wavenumbers q of |sum_n c(n) cos(q . n)| on the unit square lattice,
+    c(n) = weight(|n|) for |n_x|, |n_y| <= reach; with `exchange`, of
+    |sum_n c(n) (cos(q . n) - 1)|, the form sum_j c_ij (omega_j - omega_i)."""
     n = np.arange(-reach, reach + 1, dtype=float)
     nx, ny = np.meshgrid(n, n, indexing="ij")
-    lap = kernel.laplacian(np.hypot(nx, ny), overlap, dim=2)
+    c = weight(np.hypot(nx, ny))
     q = np.linspace(0.0, math.pi, samples)
-    # The symbol is sum_nx sum_ny lap cos(qx nx) cos(qy ny): two matrix products.
+    # sum_nx sum_ny c cos(qx nx) cos(qy ny): two matrix products (c is even in n).
     cx = np.cos(np.outer(q, n))
-    symbol = cx @ lap @ cx.T
+    symbol = cx @ c @ cx.T
+    if exchange:
+        symbol = symbol - c.sum()
     return float(np.abs(symbol).max())
+
+
+@functools.lru_cache(maxsize=64)
+def sph_symbol_max(overlap: float, kernel_name: str = "gaussian") -> float:
+    """Spectral radius of the `sph` operator (Eq. 26 with rho -> omega, M -> Omega) on
+    the infinite lattice, in units h = 1 with sigma = overlap."""
+    kernel = kernels.get(kernel_name)
+    return lattice_symbol_max(lambda r: kernel.laplacian(r, overlap, dim=2),
+                              int(math.ceil(kernel.radius() * overlap)))
+
+
+@functools.lru_cache(maxsize=64)
+def pse_symbol_max(overlap: float, order: int) -> float:
+    """Spectral radius of the PSE operator on the infinite lattice (h = 1, eps = sqrt(2) overlap)."""
+    eps = math.sqrt(2.0) * overlap
+    return lattice_symbol_max(lambda r: operators.pse_kernel_values(r * r / eps ** 2, order)
+                              / eps ** 4, int(math.ceil(8.0 * eps)), exchange=True)
 
 
 class Scheme:
@@ -80,6 +96,43 @@ class SPHDiffusion(Scheme):
         overlap = self.scene.discretization.overlap
         return integrator.stability_interval / sph_symbol_max(float(overlap),
                                                               self.kernel.name)
+
+
+class ParticleStrengthExchange(Scheme):
+    """Degond & Mas-Gallic (1989) with the Gaussian kernel: dOmega_i/dt =
+    nu sum_j (Omega_j V_i - Omega_i V_j) eta_eps(x_i - x_j) / eps^2, eps = sqrt(2) sigma,
+    eta_eps = eta(x / eps) / eps^2.
+    Antisymmetric in (i, j): conserves circulation to round-off."""
+
+    order = 2
+
+    def __init__(self, scene):
+        super().__init__(scene)
+        self.cutoff = scene.discretization.cutoff
+
+    def rates(self, positions, circulation, core_radius, area):
+        lap = operators.pse_laplacian(positions, circulation / area, area, core_radius,
+                                      self.order, self.cutoff)
+        return self.viscosity * area * lap, None
+
+    def diffusion_limit(self, integrator):
+        return integrator.stability_interval / pse_symbol_max(
+            float(self.scene.discretization.overlap), self.order)
+
+
+@register("pse")
+class PSE(ParticleStrengthExchange):
+    """Second-order PSE."""
+
+    name = "pse"
+
+
+@register("pse4")
+class PSE4(ParticleStrengthExchange):
+    """Fourth-order PSE, eta = (4 / pi)(3 - |x|^2) exp(-|x|^2)."""
+
+    name = "pse4"
+    order = 4
 
 
 @register("core_spreading")

@@ -118,6 +118,70 @@ def field_sums(xt, yt, xs, ys, strength, length, kernel, dim, reach, order, star
         out[1, i] = lap_sum
 
 
+@njit(inline="always", cache=True)
+def pse_kernel(q2, order):
+    """eta(x) of particle strength exchange in 2D at q2 = |x|^2 / eps^2: second order
+    (4 / pi) exp(-q2), fourth order (4 / pi) (3 - q2) exp(-q2); both have
+    int eta x_1^2 = 2, and the fourth-order one int eta x_1^4 = int eta x_1^2 x_2^2 = 0."""
+    e = (4.0 / np.pi) * np.exp(-q2)
+    if order == 4:
+        return (3.0 - q2) * e
+    return e
+
+
+@njit(parallel=True, cache=True)
+def exchange_sums(x, y, omega, volume, sigma, order, reach, order_cells, start, x0, y0,
+                  cell_size, nx, ny, out):
+    """out_i = sum_j (omega_j - omega_i) V_j eta_eps(x_i - x_j) / eps^2 with
+    eta_eps(x) = eta(x / eps) / eps^2: the PSE Laplacian (Degond & Mas-Gallic 1989),
+    eps_ij = sqrt(2) (sigma_i + sigma_j) / 2 (symmetric, so V_i out_i sums to zero over
+    the particles), within reach * eps_ij."""
+    smax = 0.0
+    for j in range(x.size):
+        smax = max(smax, sigma[j])
+    search = reach * np.sqrt(2.0) * smax
+    for i in prange(x.size):
+        total = 0.0
+        cx0, cx1, cy0, cy1 = neighbors.cell_range(x[i], y[i], search, x0, y0, cell_size, nx, ny)
+        for cx in range(cx0, cx1 + 1):
+            for cy in range(cy0, cy1 + 1):
+                c = cx * ny + cy
+                for k in range(start[c], start[c + 1]):
+                    j = order_cells[k]
+                    eps = np.sqrt(2.0) * 0.5 * (sigma[i] + sigma[j])
+                    dx = x[i] - x[j]
+                    dy = y[i] - y[j]
+                    q2 = (dx * dx + dy * dy) / (eps * eps)
+                    if j == i or q2 >= reach * reach:
+                        continue
+                    total += ((omega[j] - omega[i]) * volume[j] * pse_kernel(q2, order)
+                              / (eps * eps * eps * eps))
+        out[i] = total
+
+
+def pse_kernel_values(q2, order):
+    """pse_kernel on an array (NumPy), for stability analysis and tests."""
+    q2 = np.asarray(q2, float)
+    e = (4.0 / np.pi) * np.exp(-q2)
+    return (3.0 - q2) * e if order == 4 else e
+
+
+def pse_laplacian(positions, omega, volume, sigma, order=2, cutoff=DEFAULT_CUTOFF):
+    """[lap omega]_i by particle strength exchange of the given order (2 or 4)."""
+    xs, ys, dim = as_points(positions)
+    if dim != 2:
+        raise ValueError("PSE is implemented in 2D")
+    n = xs.size
+    sigma = _per_particle(sigma, n, "sigma")
+    reach = float(np.sqrt(np.log(1.0 / cutoff) + 2.0 * np.log(np.log(1.0 / cutoff))))
+    cells = neighbors.build(xs, ys, reach * np.sqrt(2.0) * float(sigma.max()))
+    out = np.empty(n)
+    exchange_sums(xs, ys, _per_particle(omega, n, "omega"), _per_particle(volume, n, "volume"),
+                  sigma, int(order), reach, cells.order, cells.start, cells.origin_x,
+                  cells.origin_y, cells.cell_size, cells.nx, cells.ny, out)
+    return out
+
+
 def as_points(x):
     """(N,), (N, 1) or (N, 2) positions -> (x, y, dim) as contiguous float64 arrays."""
     x = np.asarray(x, dtype=np.float64)

@@ -95,7 +95,7 @@ class Time:
 
 @dataclass(frozen=True)
 class Diffusion:
-    scheme: str = key("auto", one_of("auto", "sph", "core_spreading", "none"))
+    scheme: str = key("auto", one_of("auto", "sph", "pse", "pse4", "core_spreading", "none"))
     substep: bool = True
 
 

@@ -5,7 +5,6 @@ import json
 import os
 import math
 
-import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 

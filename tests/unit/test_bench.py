@@ -1,6 +1,5 @@
 """The benchmark's bookkeeping (the timings themselves are not asserted)."""
 
-import numpy as np
 
 from vortexblob import bench
 

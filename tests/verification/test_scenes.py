@@ -15,7 +15,7 @@ def run(tmp_path, vortex, spacing, end, dt, flow=None, remesh=5, start=0.0, **ti
             "time": {"start": start, "end": end, "dt": dt, **time},
             "remesh": {"every": remesh}, "output": {"every": 10, "checkpoint_every": 1000}}
     sim = Simulation(sc.from_dict(data))
-    summary = sim.run(out=tmp_path / "run")
+    sim.run(out=tmp_path / "run")
     return json.loads((tmp_path / "run" / "summary.json").read_text()), sim
 
 

@@ -1,0 +1,54 @@
+"""Particle strength exchange against Lamb-Oseen: order, conservation, stability limit."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from vortexblob import Simulation, diffusion, integrators, operators
+from tests.conftest import lamb_oseen_scene
+
+
+def scene_with(scheme, **kw):
+    scene = lamb_oseen_scene(**kw)
+    return dataclasses.replace(scene, diffusion=dataclasses.replace(scene.diffusion,
+                                                                    scheme=scheme))
+
+
+def test_pse_error_is_second_order_in_h():
+    hs = np.array([0.06, 0.042, 0.03])
+    errors = []
+    for h in hs:
+        sim = Simulation(scene_with("pse", nu=0.02, start=0.5, end=1.0, h=h, dt=0.025,
+                                    integrator="rk4", remesh=2, threshold=1e-6))
+        sim.run()
+        errors.append(sim.errors()["l2"])
+    order = np.polyfit(np.log(hs), np.log(errors), 1)[0]
+    assert order == pytest.approx(2.0, abs=0.3)
+
+
+@pytest.mark.parametrize("scheme", ["pse", "pse4"])
+def test_pse_conserves_circulation_to_round_off(scheme):
+    sim = Simulation(scene_with(scheme, nu=0.02, start=0.5, end=0.7, h=0.04, dt=0.025,
+                                remesh=0))
+    sim.run()
+    assert sim.invariant_report()["circulation"]["relative_error"] < 1e-12
+
+
+@pytest.mark.parametrize("order, tolerance", [(2, 1e-2), (4, 1e-4)])
+def test_pse_laplacian_of_a_smooth_field(order, tolerance):
+    h = 0.05
+    i, j = np.meshgrid(np.arange(-40, 41), np.arange(-40, 41), indexing="ij")
+    p = np.column_stack((i.ravel() * h, j.ravel() * h))
+    f = np.sin(3 * p[:, 0]) * np.cos(2 * p[:, 1])
+    lap = operators.pse_laplacian(p, f, h * h, h, order)
+    inside = (np.abs(p) < 0.5).all(axis=1)
+    assert np.abs(lap + 13 * f)[inside].max() < tolerance * 13
+
+
+@pytest.mark.parametrize("scheme", ["pse", "pse4"])
+def test_pse_limit_is_measured(scheme):
+    s = diffusion.get(scheme)(scene_with(scheme, overlap=1.0, h=1.0, nu=1.0))
+    rk2 = integrators.get("rk2")
+    predicted = s.diffusion_limit(rk2)
+    assert diffusion.measured_limit(s, rk2) == pytest.approx(predicted, rel=0.02)
