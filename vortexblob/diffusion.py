@@ -63,6 +63,10 @@ class Scheme:
     def rates(self, positions, circulation, core_radius, area):
         return None, None
 
+    def after_step(self, positions, dt):
+        """Positions after a step of dt; the deterministic schemes leave them alone."""
+        return positions
+
     def diffusion_limit(self, integrator) -> float:
         """Largest stable nu dt / h^2 with `integrator`; inf when there is none."""
         return math.inf
@@ -133,6 +137,23 @@ class PSE4(ParticleStrengthExchange):
 
     name = "pse4"
     order = 4
+
+
+@register("random_walk")
+class RandomWalk(Scheme):
+    """Chorin (1973): after each step every blob takes a Gaussian step of variance
+    2 nu dt per axis. Seeded (`diffusion.seed`), drawn in blob order: reproducible and
+    independent of the thread count; its error falls like N^-1/2."""
+
+    name = "random_walk"
+
+    def __init__(self, scene):
+        super().__init__(scene)
+        self.rng = np.random.default_rng(scene.diffusion.seed)
+
+    def after_step(self, positions, dt):
+        step = self.rng.standard_normal(positions.shape)
+        return positions + math.sqrt(2.0 * self.viscosity * dt) * step
 
 
 @register("core_spreading")

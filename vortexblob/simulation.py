@@ -218,6 +218,7 @@ class Simulation:
         for k in range(self.substeps):
             state = self.integrator(self._rates, state, t0 + k * h, h)
         b.positions, b.circulation, b.core_radius = state[0], state[1], np.sqrt(state[2])
+        b.positions = self.scheme.after_step(b.positions, t1 - t0)
         self.step_count += 1
         self.time = t1
         self._check_state()
@@ -345,6 +346,8 @@ class Simulation:
         return {"positions": b.positions, "circulation": b.circulation,
                 "core_radius": b.core_radius, "area": b.area,
                 "step": np.int64(self.step_count), "time": np.float64(self.time),
+                "rng": np.str_(json.dumps(getattr(self.scheme, "rng", None) and
+                                          self.scheme.rng.bit_generator.state)),
                 "origin": self.origin, "initial_invariants": np.str_(json.dumps(
                     self.initial_invariants)), "scales": np.str_(json.dumps(self.scales))}
 
@@ -354,6 +357,9 @@ class Simulation:
         self.step_count = int(state["step"])
         self.time = float(state["time"])
         self.origin = state["origin"].copy()
+        rng = json.loads(str(state["rng"]))
+        if rng is not None:
+            self.scheme.rng.bit_generator.state = rng
         self.initial_invariants = json.loads(str(state["initial_invariants"]))
         self.scales = json.loads(str(state["scales"]))
 
@@ -371,7 +377,8 @@ def run_info(scene) -> dict:
 
     return {"scene": scene.to_dict(), "source": scene.source, "vortexblob": __version__,
             "numba": numba.__version__, "numpy": np.__version__, "python": platform.python_version(),
-            "threads": numba.get_num_threads(), "seed": None}
+            "threads": numba.get_num_threads(),
+            "seed": scene.diffusion.seed if scene.scheme == "random_walk" else None}
 
 
 class Recorder:

@@ -1,0 +1,60 @@
+"""Chorin's random walk: reproducible, resumable, error falling like N^-1/2."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from vortexblob import Simulation
+from tests.conftest import lamb_oseen_scene
+
+
+def walk(h, overlap, seed, **kw):
+    scene = lamb_oseen_scene(nu=0.02, start=0.5, end=0.75, h=h, overlap=overlap, dt=0.025,
+                             remesh=0, threshold=1e-6, **kw)
+    return dataclasses.replace(scene, diffusion=dataclasses.replace(
+        scene.diffusion, scheme="random_walk", seed=seed))
+
+
+def test_error_falls_like_one_over_root_n():
+    """At a fixed core sigma = 0.04 the walk is unbiased (exact initialisation), so the
+    error is statistical: mean over 4 seeds at three blob counts."""
+    counts, errors = [], []
+    for h in (0.04, 0.028, 0.02):
+        runs = []
+        for seed in range(4):
+            sim = Simulation(walk(h, 0.04 / h, seed))
+            sim.run()
+            runs.append(sim.errors()["l2"])
+        counts.append(np.count_nonzero(sim.blobs.circulation))
+        errors.append(np.mean(runs))
+    slope = np.polyfit(np.log(counts), np.log(errors), 1)[0]
+    assert slope == pytest.approx(-0.5, abs=0.2)
+
+
+def test_seeded_and_reproducible():
+    runs = []
+    for seed in (3, 3, 4):
+        sim = Simulation(walk(0.05, 1.0, seed))
+        sim.run()
+        runs.append(sim.blobs.positions)
+    assert np.array_equal(runs[0], runs[1])
+    assert not np.array_equal(runs[0], runs[2])
+    sim = Simulation(walk(0.05, 1.0, 3))
+    sim.run()
+    assert sim.invariant_report()["circulation"]["relative_error"] == 0.0
+
+
+def test_resume_continues_the_random_stream(tmp_path):
+    full = Simulation(walk(0.05, 1.0, 7))
+    full.run(out=tmp_path / "full")
+    part = Simulation(walk(0.05, 1.0, 7))
+    for _ in range(4):
+        part.advance()
+    state = part.state()
+    resumed = Simulation(walk(0.05, 1.0, 7))
+    resumed.restore({k: (np.asarray(v) if not isinstance(v, np.ndarray) else v)
+                     for k, v in state.items()})
+    while resumed.step_count < resumed.n_steps:
+        resumed.advance()
+    assert np.array_equal(resumed.blobs.positions, full.blobs.positions)
