@@ -67,6 +67,10 @@ class Scheme:
         """Positions after a step of dt; the deterministic schemes leave them alone."""
         return positions
 
+    def refusal(self, blobs, duration):
+        """Why the scheme cannot run on these blobs for `duration`, or None."""
+        return None
+
     def diffusion_limit(self, integrator) -> float:
         """Largest stable nu dt / h^2 with `integrator`; inf when there is none."""
         return math.inf
@@ -137,6 +141,72 @@ class PSE4(ParticleStrengthExchange):
 
     name = "pse4"
     order = 4
+
+
+#: sph_field is refused when a perturbation could grow by more than this factor in a run.
+FIELD_GROWTH_LIMIT = 10.0
+
+
+@register("sph_field")
+class SPHField(Scheme):
+    """Eq. 30 on the particle values omega_i = Omega_i / dV_i with uniform density
+    rho = 1 and M_j = dV_j: dOmega_i / dt = nu dV_i [lap omega]_i.
+
+    Its weights are negative for close neighbours (no maximum principle) and on a finite
+    cloud the 2 grad(omega) . grad(rho) term of Eq. 30 gives the operator eigenvalues of
+    positive real part at the edge, about 0.41 / h^2 at overlap 1 and 0.20 / h^2 at 1.5.
+    The run is refused when exp(nu lambda_max (end - start)) > FIELD_GROWTH_LIMIT, with
+    lambda_max found by ARPACK on the initial blobs.
+    """
+
+    name = "sph_field"
+
+    def __init__(self, scene):
+        super().__init__(scene)
+        self.kernel = kernels.get(scene.discretization.kernel)
+        self.cutoff = scene.discretization.cutoff
+
+    def rates(self, positions, circulation, core_radius, area):
+        lap = operators.sph_laplacian(positions, circulation / area, area, 1.0, core_radius,
+                                      self.kernel, cutoff=self.cutoff)
+        return self.viscosity * area * lap, None
+
+    def diffusion_limit(self, integrator):
+        overlap = float(self.scene.discretization.overlap)
+        kernel = self.kernel
+        radius = lattice_symbol_max(lambda r: kernel.laplacian(r, overlap, dim=2),
+                                    int(math.ceil(kernel.radius() * overlap)), exchange=True)
+        return integrator.stability_interval / radius
+
+    def growth_rate(self, blobs):
+        """Largest real part of the eigenvalues of omega -> lap omega on the blob set."""
+        from scipy.sparse.linalg import LinearOperator, eigs
+
+        n = len(blobs)
+        if n < 4:
+            return 0.0
+
+        def apply(w):
+            return operators.sph_laplacian(blobs.positions, np.asarray(w).real.ravel(),
+                                           blobs.area, 1.0, blobs.core_radius, self.kernel,
+                                           cutoff=self.cutoff)
+
+        start = np.random.default_rng(0).uniform(-1.0, 1.0, n)
+        values = eigs(LinearOperator((n, n), matvec=apply, dtype=float), k=2, which="LR",
+                      return_eigenvectors=False, maxiter=10 * n, tol=1e-4, v0=start)
+        return float(values.real.max())
+
+    def refusal(self, blobs, duration):
+        rate = self.growth_rate(blobs)
+        growth = self.viscosity * rate * duration
+        if growth > math.log(FIELD_GROWTH_LIMIT):
+            h = self.scene.discretization.spacing
+            return (f"scheme 'sph_field' is unstable on this blob set: at the edge of the cloud "
+                    f"its operator grows modes at nu lambda = {self.viscosity * rate:.3g} per "
+                    f"unit time (lambda h^2 = {rate * h * h:.3g}), a factor "
+                    f"exp({growth:.3g}) over the run (limit {FIELD_GROWTH_LIMIT:g}); use a "
+                    "coarser spacing, a larger overlap, a shorter run or scheme 'sph' / 'pse'")
+        return None
 
 
 @register("random_walk")

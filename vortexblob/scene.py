@@ -95,8 +95,8 @@ class Time:
 
 @dataclass(frozen=True)
 class Diffusion:
-    scheme: str = key("auto", one_of("auto", "sph", "pse", "pse4", "core_spreading",
-                                      "random_walk", "none"))
+    scheme: str = key("auto", one_of("auto", "sph", "sph_field", "pse", "pse4",
+                                      "core_spreading", "random_walk", "none"))
     substep: bool = True
     seed: int = key(0, non_negative)
 

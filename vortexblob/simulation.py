@@ -88,6 +88,9 @@ class Simulation:
                              f"is more than {MAX_STEPS:.0e}; use a larger dt")
         self.n_steps = max(1, int(math.ceil(steps - 1e-9)))
         self.substeps, self.diffusion_number, self.diffusion_limit = self._plan_diffusion()
+        refusal = self.scheme.refusal(self.blobs, t.end - t.start)
+        if refusal:
+            raise NumericalFailure(refusal)
         self.origin = diagnostics.reference_point(self.blobs)
         self.initial_invariants = diagnostics.invariants(self.blobs, self.origin)
         self.scales = diagnostics.invariant_scales(self.blobs, self.origin)
