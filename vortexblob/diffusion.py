@@ -79,8 +79,17 @@ class Scheme:
 register("none")(Scheme)
 
 
+class KernelScheme(Scheme):
+    """A scheme that sums a smoothing kernel over cell-list neighbours."""
+
+    def __init__(self, scene):
+        super().__init__(scene)
+        self.kernel = kernels.get(scene.discretization.kernel)
+        self.cutoff = scene.discretization.cutoff
+
+
 @register("sph")
-class SPHDiffusion(Scheme):
+class SPHDiffusion(KernelScheme):
     """The paper's scheme: Eq. 26 with rho -> omega, M -> Omega (Eqs. 41-44).
 
     [lap omega]_i = sum_j [w''(r_ij) + (d - 1) w'(r_ij) / r_ij] Omega_j, with the self
@@ -89,11 +98,6 @@ class SPHDiffusion(Scheme):
     """
 
     name = "sph"
-
-    def __init__(self, scene):
-        super().__init__(scene)
-        self.kernel = kernels.get(scene.discretization.kernel)
-        self.cutoff = scene.discretization.cutoff
 
     def rates(self, positions, circulation, core_radius, area):
         _, lap = operators.blob_field(positions, positions, circulation, core_radius,
@@ -148,7 +152,7 @@ FIELD_GROWTH_LIMIT = 10.0
 
 
 @register("sph_field")
-class SPHField(Scheme):
+class SPHField(KernelScheme):
     """Eq. 30 on the particle values omega_i = Omega_i / dV_i with uniform density
     rho = 1 and M_j = dV_j: dOmega_i / dt = nu dV_i [lap omega]_i.
 
@@ -160,11 +164,6 @@ class SPHField(Scheme):
     """
 
     name = "sph_field"
-
-    def __init__(self, scene):
-        super().__init__(scene)
-        self.kernel = kernels.get(scene.discretization.kernel)
-        self.cutoff = scene.discretization.cutoff
 
     def rates(self, positions, circulation, core_radius, area):
         lap = operators.sph_laplacian(positions, circulation / area, area, 1.0, core_radius,
