@@ -26,10 +26,33 @@ def _parser():
     run.add_argument("--force", action="store_true",
                      help="write into a non-empty folder that holds another run")
     run.add_argument("--quiet", action="store_true", help="no progress bar, warnings only")
+    study = sub.add_parser("study", help="run a parameter study on Dask")
+    study.add_argument("study", help="study file (TOML)")
+    study.add_argument("--scheduler", help="address of a running Dask scheduler")
+    study.add_argument("--out", help="output folder (default runs/<study name>)")
+    study.add_argument("--plot-only", action="store_true", help="redraw from results.csv")
     bench = sub.add_parser("bench", help="time the velocity methods and a full step against N")
     bench.add_argument("--quick", action="store_true", help="small sizes only (about a minute)")
     bench.add_argument("--out", default="runs/bench", help="output folder (default runs/bench)")
     return parser
+
+
+def cmd_study(args):
+    from . import study as st
+
+    logging.getLogger("distributed").setLevel(logging.WARNING)
+    loaded = st.load_study(args.study)
+    out = Path(args.out) if args.out else Path("runs") / loaded.name
+    if not args.plot_only:
+        rows = st.run(loaded, out, args.scheduler, progress=sys.stderr.isatty())
+        counts = {s: sum(r["status"] == s for r in rows) for s in st.STATUSES}
+        print(f"{loaded.name}: {len(rows)} points, " +
+              ", ".join(f"{n} {s}" for s, n in counts.items() if n))
+    elif not (out / "results.csv").exists():
+        raise FileNotFoundError(f"{out / 'results.csv'}: nothing to plot; run the study first")
+    st.plot(out)
+    print(f"wrote {out}")
+    return EXIT_OK
 
 
 def cmd_bench(args):
@@ -84,7 +107,7 @@ def main(argv=None):
 
     previous = signal.signal(signal.SIGTERM, _interrupt)
     try:
-        return {"run": cmd_run, "bench": cmd_bench}[args.command](args)
+        return {"run": cmd_run, "study": cmd_study, "bench": cmd_bench}[args.command](args)
     except SceneError as error:
         print(f"error: {error}", file=sys.stderr)
         return EXIT_INPUT

@@ -10,7 +10,14 @@ import pytest
 
 from tests.conftest import CASES, ROOT, write_case
 
-CASE_FILES = sorted(p for p in CASES.glob("*.toml"))
+def is_study(path):
+    import tomllib
+
+    return "axes" in tomllib.loads(path.read_text())
+
+
+CASE_FILES = sorted(p for p in CASES.glob("*.toml") if not is_study(p))
+STUDY_FILES = sorted(p for p in CASES.glob("*.toml") if is_study(p))
 DESIGN_FILES = ("summary.json", "diagnostics.csv", "particles.pvd", "checkpoint.npz",
                 "vorticity.png", "history.png", "run.json")
 COLUMNS = ["t", "step", "n_blobs", "circulation", "impulse_x", "impulse_y", "angular_impulse",

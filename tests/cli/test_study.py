@@ -1,0 +1,97 @@
+"""Studies on Dask: a real scheduler and worker on 127.0.0.1, and the local cluster."""
+
+import csv
+import socket
+import subprocess
+import sys
+import time
+
+import pytest
+
+from tests.cli.test_cli import STUDY_FILES, vortexblob
+from tests.conftest import CASES, ROOT
+
+STUDY = """
+schema = 1
+name = "four"
+case = "{case}"
+[axes]
+"diffusion.scheme" = ["sph", "pse"]
+"discretization.spacing" = [0.08, 0.06]
+"time.end" = [1.1]
+"""
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def read(path):
+    with open(path) as fh:
+        return list(csv.DictReader(fh))
+
+
+@pytest.fixture
+def study_file(tmp_path):
+    path = tmp_path / "four.toml"
+    path.write_text(STUDY.format(case=(CASES / "lamb_oseen.toml").as_posix()))
+    return path
+
+
+def check(rows):
+    assert len(rows) == 4
+    assert {r["status"] for r in rows} == {"ok"}
+    assert [(r["diffusion.scheme"], float(r["discretization.spacing"])) for r in rows] == [
+        ("sph", 0.08), ("sph", 0.06), ("pse", 0.08), ("pse", 0.06)]
+    for scheme in ("sph", "pse"):
+        coarse, fine = (float(r["error_l2"]) for r in rows if r["scheme"] == scheme)
+        assert fine < coarse  # refining the spacing helps both schemes
+
+
+def test_study_through_a_running_scheduler_and_worker(tmp_path, study_file):
+    port = free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    procs = [subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler",
+                               "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+                              cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    try:
+        time.sleep(2.0)
+        procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker",
+                                       address, "--nthreads", "1", "--no-dashboard"],
+                                      cwd=ROOT, stdout=subprocess.DEVNULL,
+                                      stderr=subprocess.DEVNULL))
+        result = vortexblob("study", study_file, "--scheduler", address, "--out",
+                            tmp_path / "out", timeout=300)
+        assert result.returncode == 0, result.stderr
+        check(read(tmp_path / "out" / "results.csv"))
+        for name in ("pareto.png", "convergence.png", "stability.png"):
+            assert (tmp_path / "out" / name).stat().st_size > 0
+    finally:
+        for p in reversed(procs):
+            p.terminate()
+            p.wait(timeout=30)
+
+
+def test_study_on_the_default_local_cluster_and_plot_only(tmp_path, study_file):
+    result = vortexblob("study", study_file, "--out", tmp_path / "out", timeout=300)
+    assert result.returncode == 0, result.stderr
+    check(read(tmp_path / "out" / "results.csv"))
+    (tmp_path / "out" / "pareto.png").unlink()
+    assert vortexblob("study", study_file, "--out", tmp_path / "out",
+                      "--plot-only").returncode == 0
+    assert (tmp_path / "out" / "pareto.png").exists()
+
+
+def test_a_bad_point_is_bad_input(tmp_path, study_file):
+    study_file.write_text(study_file.read_text().replace('"pse"]', '"magic"]'))
+    result = vortexblob("study", study_file, "--out", tmp_path / "out")
+    assert result.returncode == 2 and "not a valid case" in result.stderr
+
+
+@pytest.mark.parametrize("path", STUDY_FILES, ids=[p.stem for p in STUDY_FILES])
+def test_shipped_studies_are_valid(path):
+    from vortexblob.study import load_study
+
+    assert len(load_study(path).points()) >= 4
