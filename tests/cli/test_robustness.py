@@ -17,7 +17,8 @@ from vortexblob import NumericalFailure, Simulation
 from vortexblob import io as vio
 
 QUICK = ["--set", "discretization.spacing=0.04", "--set", "output.checkpoint_every=3",
-         "--set", "output.every=5", "--quiet"]
+         "--set", "output.every=5", "--set", "time.end=3.0", "--quiet"]
+STEPS = 100
 
 
 def start_run(out):
@@ -53,17 +54,18 @@ def test_sigkill_at_a_random_step_then_resume_gives_identical_arrays(tmp_path, u
     proc = start_run(out)
     wait_for(out / "checkpoint.npz", proc)
     time.sleep(rng.uniform(0.0, 1.0))
+    assert proc.poll() is None, "the run ended before it could be killed"
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     killed_at = int(vio.read_checkpoint(out / "checkpoint.npz")["step"])
-    assert proc.returncode == -signal.SIGKILL and killed_at < 50
+    assert proc.returncode == -signal.SIGKILL and killed_at < STEPS
     result = vortexblob("run", CASES / "lamb_oseen.toml", "--out", out, *QUICK, "--resume")
     assert result.returncode == 0, result.stderr
     a, b = final_state(uninterrupted), final_state(out)
     for name in a:
         assert np.array_equal(a[name], b[name]), name
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["steps"] == 50
+    assert summary["steps"] == STEPS
 
 
 def test_sigint_writes_a_checkpoint_exits_130_and_resumes(tmp_path, uninterrupted):
