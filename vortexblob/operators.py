@@ -118,6 +118,82 @@ def field_sums(xt, yt, xs, ys, strength, length, kernel, dim, reach, order, star
         out[1, i] = lap_sum
 
 
+@njit(parallel=True, cache=True)
+def mps_sums(x, y, phi, length, kernel, dim, mode, order, start, x0, y0, cell_size, nx, ny,
+             out):
+    """Per-particle sums of the MPS operators (Eqs. 70-71), j != i, written to out[:, i]:
+    0: n_i = sum w_ij; 1: sum r_ij^2 w_ij; 2: sum (phi_j - phi_i) w_ij;
+    3, 4: sum (phi_j - phi_i) (x_j - x_i) / r_ij^2 w_ij."""
+    lmax = 0.0
+    for j in range(x.size):
+        lmax = max(lmax, length[j])
+    for i in prange(x.size):
+        n = 0.0
+        r2w = 0.0
+        lap = 0.0
+        gx = 0.0
+        gy = 0.0
+        cx0, cx1, cy0, cy1 = neighbors.cell_range(x[i], y[i], lmax, x0, y0, cell_size, nx, ny)
+        for cx in range(cx0, cx1 + 1):
+            for cy in range(cy0, cy1 + 1):
+                c = cx * ny + cy
+                for k in range(start[c], start[c + 1]):
+                    j = order[k]
+                    if j == i:
+                        continue
+                    dx = x[j] - x[i]
+                    dy = y[j] - y[i]
+                    r2 = dx * dx + dy * dy
+                    w = evaluate(kernel, np.sqrt(r2), pair_length(length[i], length[j], mode),
+                                 dim)[0]
+                    if w == 0.0:
+                        continue
+                    dphi = phi[j] - phi[i]
+                    n += w
+                    r2w += r2 * w
+                    lap += dphi * w
+                    gx += dphi * dx / r2 * w
+                    gy += dphi * dy / r2 * w
+        out[0, i] = n
+        out[1, i] = r2w
+        out[2, i] = lap
+        out[3, i] = gx
+        out[4, i] = gy
+
+
+def _mps_moments(x, phi, length, kernel, pair_length):
+    kernel = _kernels.get("mps") if kernel is None else kernel
+    if not kernel.compact:
+        raise ValueError("the MPS operators need a compact kernel (e.g. kernels.get('mps'))")
+    px, py, dim = as_points(x)
+    n = px.size
+    phi = _per_particle(phi, n, "phi")
+    length = _per_particle(length, n, "length")
+    if np.any(length <= 0):
+        raise ValueError("smoothing lengths must be positive")
+    cells = neighbors.build(px, py, float(length.max()))
+    out = np.empty((5, n))
+    mps_sums(px, py, phi, length, kernel.kernel_id, dim, PAIR_LENGTHS[pair_length],
+             cells.order, cells.start, cells.origin_x, cells.origin_y, cells.cell_size,
+             cells.nx, cells.ny, out)
+    return out, dim
+
+
+def mps_gradient(x, phi, length, kernel=None, pair_length="j"):
+    """(grad phi)_i = d / n_i sum_{j != i} (phi_j - phi_i) (x_j - x_i) / r_ij^2 w_ij,
+    Eq. 70a (d = 1 there) with n_i of Eq. 71a."""
+    out, dim = _mps_moments(x, phi, length, kernel, pair_length)
+    return _shape_vector((dim * out[3:5] / out[0]).T, x)
+
+
+def mps_laplacian(x, phi, length, kernel=None, pair_length="j"):
+    """(lap phi)_i = 2 d / (lambda_i n_i) sum_{j != i} (phi_j - phi_i) w_ij, Eq. 70b
+    (d = 1 there), lambda_i = sum r_ij^2 w_ij / n_i (Eq. 71b)."""
+    out, dim = _mps_moments(x, phi, length, kernel, pair_length)
+    lam = out[1] / out[0]
+    return 2.0 * dim * out[2] / (lam * out[0])
+
+
 @njit(inline="always", cache=True)
 def pse_kernel(q2, order):
     """eta(x) of particle strength exchange in 2D at q2 = |x|^2 / eps^2: second order

@@ -7,16 +7,19 @@ from scipy import integrate
 from vortexblob import kernels
 
 NAMES = sorted(kernels.KERNELS)
+NORMALISED = sorted(n for n, k in kernels.KERNELS.items() if k.normalised)
 
 
-@pytest.mark.parametrize("name", NAMES)
+@pytest.mark.parametrize("name", NORMALISED)
 @pytest.mark.parametrize("gamma", [0.3, 1.0, 2.5])
 def test_normalised_in_1d_and_2d(name, gamma):
     k = kernels.get(name)
     reach = k.radius() * gamma
-    one_d = 2 * integrate.quad(lambda r: k.w(r, gamma, dim=1), 0, reach, epsabs=1e-14)[0]
+    points = [0.5 * gamma] if k.compact else None
+    one_d = 2 * integrate.quad(lambda r: k.w(r, gamma, dim=1), 0, reach, epsabs=1e-14,
+                               points=points)[0]
     two_d = integrate.quad(lambda r: 2 * math.pi * r * k.w(r, gamma, dim=2), 0, reach,
-                           epsabs=1e-14)[0]
+                           epsabs=1e-14, points=points)[0]
     assert one_d == pytest.approx(1.0, abs=1e-10)
     assert two_d == pytest.approx(1.0, abs=1e-10)
 
@@ -36,22 +39,34 @@ def test_gaussian_second_moment_is_gamma_squared_per_axis(gamma):
 def test_derivatives_match_finite_differences(name, dim):
     k = kernels.get(name)
     gamma = 0.7
-    r = np.linspace(0.05, 0.95 * k.radius(1e-6) * gamma, 40)
+    r = np.linspace(0.05 if not k.normalised else 0.01, 0.95 * k.radius(1e-6) * gamma, 40)
+    r = r[np.abs(r / gamma - 0.5) > 1e-3]  # the spline's pieces meet at h / 2
     eps = 1e-5
     fd1 = (k.w(r + eps, gamma, dim) - k.w(r - eps, gamma, dim)) / (2 * eps)
     fd2 = (k.w(r + eps, gamma, dim) - 2 * k.w(r, gamma, dim) + k.w(r - eps, gamma, dim)) / eps ** 2
-    scale = k.w(0.0, gamma, dim)
-    assert np.abs(k.dw(r, gamma, dim) - fd1).max() < 1e-8 * scale / gamma
-    assert np.abs(k.d2w(r, gamma, dim) - fd2).max() < 1e-4 * scale / gamma ** 2
+    scale = np.abs(k.w(r, gamma, dim)).max()
+    assert np.abs(k.dw(r, gamma, dim) - fd1).max() < 1e-7 * np.abs(fd1).max()
+    assert np.abs(k.d2w(r, gamma, dim) - fd2).max() < 1e-4 * np.abs(fd2).max()
     lap = k.d2w(r, gamma, dim) + (dim - 1) * k.dw(r, gamma, dim) / r
     assert np.allclose(k.laplacian(r, gamma, dim), lap, rtol=1e-12, atol=1e-14 * scale)
 
 
+@pytest.mark.parametrize("name", NORMALISED)
 @pytest.mark.parametrize("dim", [1, 2])
-def test_laplacian_at_the_origin_is_d_times_w2(dim):
-    k = kernels.get("gaussian")
+def test_laplacian_at_the_origin_is_d_times_w2(name, dim):
+    k = kernels.get(name)
     assert k.laplacian(0.0, 0.8, dim) == pytest.approx(dim * k.d2w(0.0, 0.8, dim), rel=1e-14)
     assert k.dw(0.0, 0.8, dim) == 0.0
+    assert k.laplacian(1e-7, 0.8, dim) == pytest.approx(k.laplacian(0.0, 0.8, dim), rel=1e-5)
+
+
+@pytest.mark.parametrize("name", ["lucy", "optimal", "mps"])
+def test_compact_kernels_vanish_beyond_their_support(name):
+    k = kernels.get(name)
+    r = np.array([0.8, 0.999999, 1.0, 1.5])
+    assert np.all(k.w(r, 0.8) == 0.0) and np.all(k.dw(r[2:], 0.8) == 0.0)
+    if name == "mps":
+        assert k.w(0.4, 0.8) == pytest.approx(1.0)  # h / r - 1, unnormalised
 
 
 def test_truncation_radius_bounds_the_kernel():

@@ -138,3 +138,30 @@ def test_invalid_input_is_refused():
         operators.sph_density(np.zeros(3), 1.0, 0.0)
     with pytest.raises(ValueError, match="pair_length"):
         operators.sph_density(np.zeros(3), 1.0, 1.0, pair_length="k")
+
+
+def test_mps_with_h_2dx_is_the_three_point_central_difference(rng):
+    n, dx = 60, 0.1
+    x = (np.arange(n) + 0.5) * dx
+    phi = np.sin(2 * np.pi * x / 6.0) + rng.normal(0, 0.1, n)
+    mps = kernels.get("mps")
+    grad = operators.mps_gradient(x, phi, 2 * dx, mps)
+    lap = operators.mps_laplacian(x, phi, 2 * dx, mps)
+    inner = slice(1, -1)
+    central1 = (phi[2:] - phi[:-2]) / (2 * dx)
+    central2 = (phi[2:] - 2 * phi[1:-1] + phi[:-2]) / dx ** 2
+    assert np.allclose(grad[inner], central1, rtol=1e-12, atol=1e-12)
+    assert np.allclose(lap[inner], central2, rtol=1e-12, atol=1e-9)
+
+
+def test_mps_laplacian_of_a_quadratic_on_a_2d_lattice():
+    h = 0.1
+    i, j = np.meshgrid(np.arange(-10, 11), np.arange(-10, 11), indexing="ij")
+    p = np.column_stack((i.ravel() * h, j.ravel() * h))
+    phi = p[:, 0] ** 2 + 3 * p[:, 1] ** 2
+    lap = operators.mps_laplacian(p, phi, 3.1 * h, kernels.get("mps"))
+    grad = operators.mps_gradient(p, p[:, 0] - 2 * p[:, 1], 3.1 * h, kernels.get("mps"))
+    inside = (np.abs(p) < 0.6).all(axis=1)
+    # on a symmetric lattice the d-dimensional forms are exact for quadratics / linears
+    assert np.allclose(lap[inside], 8.0, rtol=1e-10)
+    assert np.allclose(grad[inside], [1.0, -2.0], rtol=1e-10)
