@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from . import kernels, operators
+from . import integrators, kernels, operators
 from .registry import Registry
 
 SCHEMES = Registry("diffusion scheme")
@@ -206,6 +206,70 @@ class SPHField(KernelScheme):
                     f"exp({growth:.3g}) over the run (limit {FIELD_GROWTH_LIMIT:g}); use a "
                     "coarser spacing, a larger overlap, a shorter run or scheme 'sph' / 'pse'")
         return None
+
+
+#: The MPS influence radius r_e in core radii sigma.
+MPS_RADIUS = 3.0
+
+
+@register("mps")
+class MPSDiffusion(Scheme):
+    """The MPS Laplacian, Eq. 70b in d dimensions, on the particle values omega_i =
+    Omega_i / dV_i: dOmega_i/dt = nu dV_i 2 d / (lambda_i n_i) sum_j (omega_j - omega_i)
+    w(r_ij), with the MPS weight r_e / r - 1 of Table 3, r_e = MPS_RADIUS sigma, and
+    n_i, lambda_i of Eq. 71 from the current particles."""
+
+    name = "mps"
+
+    def __init__(self, scene):
+        super().__init__(scene)
+        self.kernel = kernels.get("mps")
+
+    def rates(self, positions, circulation, core_radius, area):
+        lap = operators.mps_laplacian(positions, circulation / area, MPS_RADIUS * core_radius,
+                                      self.kernel)
+        return self.viscosity * area * lap, None
+
+    def diffusion_limit(self, integrator):
+        """The smaller of the infinite-lattice limit and the one measured on a 32 x 32
+        patch: at a cloud's edge n_i and lambda_i shrink and the coefficients grow, so
+        (unlike sph and pse) a finite cloud is less stable than the infinite lattice
+        (0.75 against 0.95 at overlap 1 with rk2)."""
+        return min(self.lattice_limit(integrator),
+                   _measured_patch_limit(self.name, float(self.scene.discretization.overlap),
+                                         integrator.__name__))
+
+    def lattice_limit(self, integrator):
+        radius = MPS_RADIUS * float(self.scene.discretization.overlap)
+        kernel = self.kernel
+
+        def weight(r):
+            out = np.zeros_like(r)
+            out[r > 0] = kernel.w(r[r > 0], radius, dim=2)
+            return out
+
+        reach = int(math.ceil(radius))
+        n = np.arange(-reach, reach + 1, dtype=float)
+        nx, ny = np.meshgrid(n, n, indexing="ij")
+        w = weight(np.hypot(nx, ny))
+        n0 = w.sum()
+        lam = (w * (nx ** 2 + ny ** 2)).sum() / n0
+        scale = 2.0 * 2 / (lam * n0)
+        return integrator.stability_interval / lattice_symbol_max(
+            lambda r: scale * weight(r), reach, exchange=True)
+
+
+@functools.lru_cache(maxsize=32)
+def _measured_patch_limit(scheme_name, overlap, integrator_name):
+    from . import scene as sc
+
+    scene = sc.from_dict({"name": "limit", "flow": {"viscosity": 1.0},
+                          "vortices": [{"type": "gaussian", "circulation": 1.0,
+                                        "core_radius": 5.0}],
+                          "discretization": {"spacing": 1.0, "overlap": overlap},
+                          "diffusion": {"scheme": scheme_name},
+                          "time": {"end": 1.0, "dt": 1.0}})
+    return measured_limit(get(scheme_name)(scene), integrators.get(integrator_name))
 
 
 @register("random_walk")

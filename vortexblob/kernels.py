@@ -43,6 +43,8 @@ def compact_shape(kernel, q):
             return 1.0 - 6.0 * q * q + 6.0 * q ** 3, -12.0 * q + 18.0 * q * q, -12.0 + 36.0 * q
         return 2.0 * (1.0 - q) ** 3, -6.0 * (1.0 - q) ** 2, 12.0 * (1.0 - q)
     # MPS, h / r - 1 (singular at r = 0; the MPS sums leave j = i out)
+    if q * q * q == 0.0:
+        return math.inf, -math.inf, math.inf
     return 1.0 / q - 1.0, -1.0 / (q * q), 2.0 / (q * q * q)
 
 

@@ -95,7 +95,7 @@ class Time:
 
 @dataclass(frozen=True)
 class Diffusion:
-    scheme: str = key("auto", one_of("auto", "sph", "sph_field", "pse", "pse4",
+    scheme: str = key("auto", one_of("auto", "sph", "sph_field", "pse", "pse4", "mps",
                                       "core_spreading", "random_walk", "none"))
     substep: bool = True
     seed: int = key(0, non_negative)
