@@ -293,7 +293,10 @@ class RandomWalk(Scheme):
 class CoreSpreading(Scheme):
     """Every core grows as the heat kernel does: d(sigma^2)/dt = 2 nu, circulations fixed.
 
-    Exact for one blob; for many it solves a different equation (Greengard 1985).
+    Exact for one blob, and for Lamb-Oseen (the flow only rotates the rings of blobs);
+    for many blobs in a straining flow it solves a different equation (Greengard 1985):
+    on a viscous pair its difference to converged PSE stalls at 13 % as h -> 0
+    (scripts/core_spreading_convergence.py).
     """
 
     name = "core_spreading"

@@ -1,0 +1,26 @@
+"""Ten core-diffusion times: remeshing keeps the error bounded, without it it grows."""
+
+import sys
+from pathlib import Path
+
+from vortexblob import Simulation
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
+from long_runs import scene  # noqa: E402
+
+
+def errors_at(sim, marks):
+    out = []
+    for t in marks:
+        while sim.time < t - 1e-9:
+            sim.advance()
+        out.append(sim.errors()["l2"])
+    return out
+
+
+def test_remeshing_keeps_ten_diffusion_times_accurate():
+    marks = (1.0, 5.0)
+    kept = errors_at(Simulation(scene("pse", 5)), marks)
+    drifted = errors_at(Simulation(scene("pse", 0)), marks)
+    assert kept[1] < kept[0] < 0.05  # 3.6e-2 at t = 1, 1.3e-2 at t = 5
+    assert drifted[1] > 2.0 * drifted[0]  # 4.1e-2, then 1.1e-1
