@@ -43,6 +43,20 @@ def sph_symbol_max(overlap: float, kernel_name: str = "gaussian") -> float:
                               int(math.ceil(kernel.radius() * overlap)))
 
 
+#: A scheme whose lattice drift over the run would exceed this fraction is refused.
+CIRCULATION_DRIFT_BOUND = 0.05
+
+
+@functools.lru_cache(maxsize=64)
+def sph_lattice_sum(overlap: float, kernel_name: str = "gaussian") -> float:
+    """sum_n lap w(|n|; sigma = overlap) over the unit lattice: zero for a conserving scheme."""
+    kernel = kernels.get(kernel_name)
+    reach = int(math.ceil(kernel.radius() * overlap))
+    n = np.arange(-reach, reach + 1, dtype=float)
+    nx, ny = np.meshgrid(n, n, indexing="ij")
+    return float(kernel.laplacian(np.hypot(nx, ny), overlap, dim=2).sum())
+
+
 @functools.lru_cache(maxsize=64)
 def pse_symbol_max(overlap: float, order: int) -> float:
     """Spectral radius of the PSE operator on the infinite lattice (h = 1, eps = sqrt(2) overlap)."""
@@ -108,6 +122,21 @@ class SPHDiffusion(KernelScheme):
         overlap = self.scene.discretization.overlap
         return integrator.stability_interval / sph_symbol_max(float(overlap),
                                                               self.kernel.name)
+
+    def refusal(self, blobs, duration):
+        """Refuse where the lattice sum of the kernel Laplacian, sum_n h^2 lap w(n h), is
+        far from zero: the scheme then makes or destroys circulation at the rate
+        nu |sum| / h^2 (the Gaussian aliases below overlap 1: |sum| = 1.15 at overlap 0.5,
+        2.4e-3 at 0.75, 4e-7 at 1)."""
+        overlap = float(self.scene.discretization.overlap)
+        h = self.scene.discretization.spacing
+        rate = self.viscosity * abs(sph_lattice_sum(overlap, self.kernel.name)) / h ** 2
+        if rate * duration > CIRCULATION_DRIFT_BOUND:
+            return (f"scheme 'sph' at overlap {overlap:g} does not conserve circulation on the "
+                    f"lattice: it drifts at nu |sum_n h^2 lap w| / h^2 = {rate:.3g} per unit "
+                    f"time, {rate * duration:.3g} over the run (bound "
+                    f"{CIRCULATION_DRIFT_BOUND:g}); use overlap >= 0.75")
+        return None
 
 
 class ParticleStrengthExchange(Scheme):

@@ -31,7 +31,7 @@ SUBSTEP_TARGET = 0.5
 #: A circulation growing beyond this many times the initial largest one is a blow-up.
 BLOWUP_FACTOR = 10.0
 #: Total circulation drifting by more than this fraction of sum |Omega| is a failure.
-CIRCULATION_DRIFT_LIMIT = 0.05
+CIRCULATION_DRIFT_LIMIT = diffusion.CIRCULATION_DRIFT_BOUND
 #: A blob farther from the reference point than this many initial extents ran away.
 RUNAWAY_FACTOR = 1e3
 #: More steps, or sub-steps per step, than this are refused as a mistake of input.

@@ -85,3 +85,9 @@ def test_core_spreading_grows_sigma_squared_by_2_nu_t():
     sim.run()
     assert np.allclose(sim.blobs.core_radius ** 2, sigma0 ** 2 + 2 * 0.02 * 0.5, rtol=1e-6)
     assert np.array_equal(sim.blobs.circulation, circ0)
+
+
+def test_sph_below_overlap_075_is_refused_for_its_lattice_drift():
+    with pytest.raises(NumericalFailure, match="does not conserve circulation"):
+        Simulation(lamb_oseen_scene(overlap=0.5, h=0.05, end=1.5))
+    Simulation(lamb_oseen_scene(overlap=0.75, h=0.05, end=1.5))
