@@ -62,3 +62,24 @@ def lamb_oseen_scene(**kw):
     else:  # pragma: no cover
         import tomli as tomllib
     return sc.from_dict(tomllib.loads(text), "<test>")
+
+
+def scene_with(scheme, **kw):
+    """lamb_oseen_scene with diffusion.scheme set."""
+    import dataclasses
+
+    scene = lamb_oseen_scene(**kw)
+    return dataclasses.replace(scene, diffusion=dataclasses.replace(scene.diffusion,
+                                                                    scheme=scheme))
+
+
+def fitted_order(scheme, spacings, **kw):
+    """Slope of log(L2 error) against log(h) for Lamb-Oseen runs of `scheme`."""
+    from vortexblob import Simulation
+
+    errors = []
+    for h in spacings:
+        sim = Simulation(scene_with(scheme, h=h, **kw))
+        sim.run()
+        errors.append(sim.errors()["l2"])
+    return np.polyfit(np.log(spacings), np.log(errors), 1)[0], errors

@@ -4,20 +4,13 @@ import numpy as np
 import pytest
 
 from vortexblob import Simulation
-from tests.conftest import lamb_oseen_scene
-
-
-def lamb_oseen_error(h):
-    sim = Simulation(lamb_oseen_scene(nu=0.02, start=0.5, end=1.0, h=h, overlap=1.0,
-                                      dt=0.025, integrator="rk4", remesh=2, threshold=1e-6))
-    sim.run()
-    return sim.errors()["l2"]
+from tests.conftest import fitted_order, lamb_oseen_scene
 
 
 def test_sph_error_is_second_order_in_h_at_fixed_overlap():
-    hs = np.array([0.06, 0.042, 0.03])
-    errors = np.array([lamb_oseen_error(h) for h in hs])
-    order = np.polyfit(np.log(hs), np.log(errors), 1)[0]
+    order, errors = fitted_order("sph", [0.06, 0.042, 0.03], nu=0.02, start=0.5, end=1.0,
+                                 overlap=1.0, dt=0.025, integrator="rk4", remesh=2,
+                                 threshold=1e-6)
     assert order == pytest.approx(2.0, abs=0.3)
     assert errors[-1] < 2e-2
 

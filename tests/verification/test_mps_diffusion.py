@@ -1,21 +1,14 @@
 """The MPS diffusion scheme (Eq. 70b in d dimensions) on Lamb-Oseen."""
 
-import numpy as np
 import pytest
 
-from vortexblob import Simulation, diffusion, integrators
-from tests.verification.test_pse import scene_with
+from vortexblob import diffusion, integrators
+from tests.conftest import fitted_order, scene_with
+from tests.verification.test_pse import LAMB_OSEEN
 
 
 def test_mps_error_is_second_order_in_h():
-    hs = np.array([0.06, 0.042, 0.03])
-    errors = []
-    for h in hs:
-        sim = Simulation(scene_with("mps", nu=0.02, start=0.5, end=1.0, h=h, dt=0.025,
-                                    integrator="rk4", remesh=2, threshold=1e-6))
-        sim.run()
-        errors.append(sim.errors()["l2"])
-    order = np.polyfit(np.log(hs), np.log(errors), 1)[0]
+    order, _ = fitted_order("mps", [0.06, 0.042, 0.03], **LAMB_OSEEN)
     assert order == pytest.approx(2.0, abs=0.3)
 
 

@@ -1,29 +1,17 @@
 """Particle strength exchange against Lamb-Oseen: order, conservation, stability limit."""
 
-import dataclasses
-
 import numpy as np
 import pytest
 
 from vortexblob import Simulation, diffusion, integrators, operators
-from tests.conftest import lamb_oseen_scene
+from tests.conftest import fitted_order, scene_with
 
-
-def scene_with(scheme, **kw):
-    scene = lamb_oseen_scene(**kw)
-    return dataclasses.replace(scene, diffusion=dataclasses.replace(scene.diffusion,
-                                                                    scheme=scheme))
+LAMB_OSEEN = dict(nu=0.02, start=0.5, end=1.0, dt=0.025, integrator="rk4", remesh=2,
+                  threshold=1e-6)
 
 
 def test_pse_error_is_second_order_in_h():
-    hs = np.array([0.06, 0.042, 0.03])
-    errors = []
-    for h in hs:
-        sim = Simulation(scene_with("pse", nu=0.02, start=0.5, end=1.0, h=h, dt=0.025,
-                                    integrator="rk4", remesh=2, threshold=1e-6))
-        sim.run()
-        errors.append(sim.errors()["l2"])
-    order = np.polyfit(np.log(hs), np.log(errors), 1)[0]
+    order, _ = fitted_order("pse", [0.06, 0.042, 0.03], **LAMB_OSEEN)
     assert order == pytest.approx(2.0, abs=0.3)
 
 

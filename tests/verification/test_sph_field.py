@@ -1,29 +1,18 @@
 """sph_field (Eq. 30 on particle values): order where stable, refusal where not."""
 
-import dataclasses
-
-import numpy as np
 import pytest
 
 from vortexblob import NumericalFailure, Simulation
-from tests.conftest import lamb_oseen_scene
+from tests.conftest import fitted_order, scene_with
 
 
 def field_scene(**kw):
-    scene = lamb_oseen_scene(**kw)
-    return dataclasses.replace(scene, diffusion=dataclasses.replace(scene.diffusion,
-                                                                    scheme="sph_field"))
+    return scene_with("sph_field", **kw)
 
 
 def test_second_order_where_stable():
-    hs = np.array([0.08, 0.056, 0.04])
-    errors = []
-    for h in hs:
-        sim = Simulation(field_scene(nu=0.02, start=0.5, end=0.6, h=h, dt=0.0125,
-                                     integrator="rk4", remesh=2, threshold=1e-6))
-        sim.run()
-        errors.append(sim.errors()["l2"])
-    order = np.polyfit(np.log(hs), np.log(errors), 1)[0]
+    order, _ = fitted_order("sph_field", [0.08, 0.056, 0.04], nu=0.02, start=0.5, end=0.6,
+                            dt=0.0125, integrator="rk4", remesh=2, threshold=1e-6)
     assert order == pytest.approx(2.0, abs=0.3)
 
 
