@@ -92,6 +92,11 @@ def velocity_rows(quick):
         if size in slow_sizes:
             record("plain_exp", n, median_time(_direct_kernel(biot_savart.velocity_plain, p, g, s),
                                                repeats), repeats)
+            # the same loop over the sources in random order: math.exp's underflow
+            # branch is then unpredictable, and the scalar loop slows down
+            order = np.random.default_rng(2).permutation(n)
+            record("plain_exp_shuffled", n, median_time(_direct_kernel(
+                biot_savart.velocity_plain, p[order], g[order], s[order]), repeats), repeats)
             record("plain_expm1", n, median_time(
                 _direct_kernel(biot_savart.velocity_plain, p, g, s, True), repeats), repeats)
             record("numpy", n, median_time(lambda: biot_savart.velocity_numpy(p, g, s),
@@ -182,7 +187,9 @@ def report(rows, steps) -> str:
     for n in sorted({n for m, n in by if m == "plain_exp"}):
         if ("direct", n) in by:
             lines.append(f"- N = {n}: direct is {by[('plain_exp', n)] / by[('direct', n)]:.1f}x "
-                         f"the math.exp loop, {by[('plain_expm1', n)] / by[('direct', n)]:.1f}x "
+                         f"the math.exp loop ({by[('plain_exp_shuffled', n)] / by[('direct', n)]:.1f}x "
+                         f"with shuffled sources), "
+                         f"{by[('plain_expm1', n)] / by[('direct', n)]:.1f}x "
                          f"the math.expm1 loop, {by[('numpy', n)] / by[('direct', n)]:.1f}x NumPy")
     for tol in FMM_TOLERANCES:
         n_cross, _ = crossover(rows, tol)

@@ -19,6 +19,8 @@ GAUSSIAN = 0
 LUCY = 1
 OPTIMAL = 2
 MPS = 3
+C1_POLY = 4
+C1_COS = 5
 
 #: Relative size below which a truncated kernel is treated as zero.
 DEFAULT_CUTOFF = 1e-12
@@ -49,6 +51,25 @@ def compact_shape(kernel, q):
 
 
 @njit(inline="always", cache=True)
+def c1_shape(kernel, q, ratio):
+    """(f, f', f'') in q = r / h of the C1 Gaussians of Eq. 90, gamma = h / ratio:
+    f = g(q) exp(-b q^2), b = ratio^2 / 2, with g = (1 - q^2)^2 (90a) or cos^2(pi q / 2)
+    (90b); the product rule on g and E = exp(-b q^2) gives Eq. 92."""
+    b = 0.5 * ratio * ratio
+    e = math.exp(-b * q * q)
+    e1 = -2.0 * b * q
+    e2 = 4.0 * b * b * q * q - 2.0 * b
+    if kernel == C1_POLY:
+        s = 1.0 - q * q
+        g, g1, g2 = s * s, -4.0 * q * s, 12.0 * q * q - 4.0
+    else:
+        c = math.cos(math.pi * q)
+        g, g1, g2 = 0.5 * (1.0 + c), -0.5 * math.pi * math.sin(math.pi * q), \
+            -0.5 * math.pi * math.pi * c
+    return g * e, (g1 + g * e1) * e, (g2 + 2.0 * g1 * e1 + g * e2) * e
+
+
+@njit(inline="always", cache=True)
 def compact_norm(kernel, h, dim):
     """The factor that makes a compact kernel integrate to one (MPS: 1, unnormalised)."""
     if kernel == LUCY:
@@ -59,9 +80,13 @@ def compact_norm(kernel, h, dim):
 
 
 @njit(inline="always", cache=True)
-def evaluate(kernel, r, gamma, dim):
+def evaluate(kernel, r, gamma, dim, ratio, scale):
     """(w, w', w'', w'' + (d - 1) w' / r) at distance r for the kernel id `kernel`, with
     smoothing length gamma (Gaussian: gamma of Eq. 59; compact kernels: support h).
+
+    `ratio` and `scale` serve the C1 Gaussians of Eq. 90 only: ratio = h / gamma, and
+    scale = alpha h^d, their normalisation (Eq. 91) for the dimension `dim`
+    (`Kernel.params(dim)` gives both; the other kernels ignore them).
 
     The last entry is the radial Laplacian of Eq. 30 / Eq. 26 (trace of Eq. 25);
     it is finite at r = 0 for the smooth kernels, where it equals d w''(0).
@@ -76,24 +101,28 @@ def evaluate(kernel, r, gamma, dim):
     q = r / gamma
     if q >= 1.0:
         return 0.0, 0.0, 0.0, 0.0
-    c = compact_norm(kernel, gamma, dim)
-    f, f1, f2 = compact_shape(kernel, q)
+    if kernel == C1_POLY or kernel == C1_COS:
+        c = scale / gamma ** dim
+        f, f1, f2 = c1_shape(kernel, q, ratio)
+    else:
+        c = compact_norm(kernel, gamma, dim)
+        f, f1, f2 = compact_shape(kernel, q)
     w = c * f
     dw = c * f1 / gamma
     d2w = c * f2 / (gamma * gamma)
     if r > 0.0:
         lap = d2w + (dim - 1) * dw / r
-    elif kernel == LUCY or kernel == OPTIMAL:  # f'(q) / q -> -12 as q -> 0
-        lap = d2w - (dim - 1) * 12.0 * c / (gamma * gamma)
+    elif kernel != MPS:  # smooth at 0: f'(q) / q -> f''(0)
+        lap = dim * d2w
     else:
         lap = math.inf
     return w, dw, d2w, lap
 
 
 @njit(cache=True)
-def _evaluate_many(kernel, r, gamma, dim, out):
+def _evaluate_many(kernel, r, gamma, dim, ratio, scale, out):
     for i in range(r.size):
-        w, dw, d2w, lap = evaluate(kernel, r[i], gamma[i], dim)
+        w, dw, d2w, lap = evaluate(kernel, r[i], gamma[i], dim, ratio, scale)
         out[0, i] = w
         out[1, i] = dw
         out[2, i] = d2w
@@ -113,6 +142,14 @@ class Kernel:
     compact: bool
     description: str
     normalised: bool = True
+    #: h / gamma of the C1 Gaussians (Eq. 90); 0 for the other kernels.
+    ratio: float = 0.0
+    #: alpha h^d of Eq. 91 in 1D and 2D (the C1 Gaussians); 1 for the other kernels.
+    scales: tuple = (1.0, 1.0)
+
+    def params(self, dim: int) -> tuple:
+        """(ratio, scale) as `evaluate` takes them in dimension `dim`."""
+        return float(self.ratio), float(self.scales[int(dim) - 1])
 
     def radius(self, cutoff: float = DEFAULT_CUTOFF) -> float:
         if self.compact:
@@ -127,7 +164,7 @@ class Kernel:
         r = np.ascontiguousarray(r.ravel())
         gamma = np.ascontiguousarray(np.broadcast_to(np.asarray(gamma, float), shape).ravel())
         out = np.empty((4, r.size))
-        _evaluate_many(self.kernel_id, r, gamma, int(dim), out)
+        _evaluate_many(self.kernel_id, r, gamma, int(dim), *self.params(dim), out)
         return out.reshape((4,) + shape)
 
     def w(self, r, gamma, dim=2):
@@ -160,6 +197,45 @@ KERNELS["optimal"] = Kernel("optimal", OPTIMAL, compact=True,
                             description="the cubic spline of Table 3 (SPH2), support h")
 KERNELS["mps"] = Kernel("mps", MPS, compact=True, normalised=False,
                         description="MPS weight h / r - 1 of Table 3, unnormalised")
+
+
+C1_FORMS = {"poly": C1_POLY, "cos": C1_COS}
+
+#: h / gamma of the registered C1 Gaussians: Section 7 finds h >= 4 dx enough at gamma = dx.
+DEFAULT_C1_RATIO = 4.0
+
+
+def _c1_profile(kernel_id, ratio):
+    def profile(q):
+        q = np.asarray(q, float)
+        e = np.exp(-0.5 * ratio * ratio * q * q)
+        g = (1.0 - q * q) ** 2 if kernel_id == C1_POLY else np.cos(0.5 * np.pi * q) ** 2
+        return g * e
+    return profile
+
+
+def gaussian_c1(form: str = "poly", ratio: float = DEFAULT_C1_RATIO) -> Kernel:
+    """The C1 Gaussian of finite support of Eq. 90 (form "poly": 90a, "cos": 90b) with
+    gamma = h / ratio; alpha by quadrature (Eq. 91) in 1D and in 2D."""
+    from scipy import integrate
+
+    if form not in C1_FORMS:
+        raise ValueError(f"form must be one of {sorted(C1_FORMS)}, got {form!r}")
+    if not ratio > 0 or not math.isfinite(ratio):
+        raise ValueError(f"ratio h / gamma must be a positive number, got {ratio!r}")
+    kernel_id = C1_FORMS[form]
+    f = _c1_profile(kernel_id, ratio)
+    one_d = 2.0 * integrate.quad(f, 0.0, 1.0, epsabs=0.0, epsrel=1e-13, limit=200)[0]
+    two_d = 2.0 * math.pi * integrate.quad(lambda q: q * f(q), 0.0, 1.0, epsabs=0.0,
+                                           epsrel=1e-13, limit=200)[0]
+    return Kernel(f"gaussian_c1_{form}", kernel_id, compact=True, ratio=float(ratio),
+                  scales=(1.0 / one_d, 1.0 / two_d),
+                  description=f"C1 Gaussian of Eq. 90{'a' if form == 'poly' else 'b'}, "
+                              f"support h, gamma = h / {ratio:g}")
+
+
+KERNELS["gaussian_c1_poly"] = gaussian_c1("poly")
+KERNELS["gaussian_c1_cos"] = gaussian_c1("cos")
 
 
 def get(name: str) -> Kernel:

@@ -32,8 +32,8 @@ def pair_length(length_i, length_j, mode):
 
 
 @njit(parallel=True, cache=True)
-def particle_sums(x, y, phi, mass, length, kernel, dim, mode, reach, order, start,
-                  x0, y0, cell_size, nx, ny, out):
+def particle_sums(x, y, phi, mass, length, kernel, dim, ratio, scale, mode, reach, order,
+                  start, x0, y0, cell_size, nx, ny, out):
     """Per-particle moments of the SPH operators, written to out[:, i]:
 
     0: rho_i = sum_j w_ij M_j                                 (Eq. 10, j = i included)
@@ -67,7 +67,7 @@ def particle_sums(x, y, phi, mass, length, kernel, dim, mode, reach, order, star
                     r = np.sqrt(dx * dx + dy * dy)
                     if r >= reach * ell:
                         continue
-                    w, dw, d2w, lap = evaluate(kernel, r, ell, dim)
+                    w, dw, d2w, lap = evaluate(kernel, r, ell, dim, ratio, scale)
                     rho += w * mass[j]
                     if j == i or r == 0.0:
                         continue
@@ -88,8 +88,8 @@ def particle_sums(x, y, phi, mass, length, kernel, dim, mode, reach, order, star
 
 
 @njit(parallel=True, cache=True)
-def field_sums(xt, yt, xs, ys, strength, length, kernel, dim, reach, order, start,
-               x0, y0, cell_size, nx, ny, out):
+def field_sums(xt, yt, xs, ys, strength, length, kernel, dim, ratio, scale, reach, order,
+               start, x0, y0, cell_size, nx, ny, out):
     """Blob field and its Laplacian at targets: out[0, i] = sum_j w(|x_i - x_j|; l_j) S_j
     (Eq. 44) and out[1, i] = sum_j [w'' + (d-1) w'/r](r_ij; l_j) S_j (trace of Eq. 26,
     the term j at r = 0 included)."""
@@ -111,7 +111,7 @@ def field_sums(xt, yt, xs, ys, strength, length, kernel, dim, reach, order, star
                     r = np.sqrt(dx * dx + dy * dy)
                     if r >= reach * length[j]:
                         continue
-                    w, dw, d2w, lap = evaluate(kernel, r, length[j], dim)
+                    w, dw, d2w, lap = evaluate(kernel, r, length[j], dim, ratio, scale)
                     value += w * strength[j]
                     lap_sum += lap * strength[j]
         out[0, i] = value
@@ -119,8 +119,8 @@ def field_sums(xt, yt, xs, ys, strength, length, kernel, dim, reach, order, star
 
 
 @njit(parallel=True, cache=True)
-def mps_sums(x, y, phi, length, kernel, dim, mode, order, start, x0, y0, cell_size, nx, ny,
-             out):
+def mps_sums(x, y, phi, length, kernel, dim, ratio, scale, mode, order, start, x0, y0,
+             cell_size, nx, ny, out):
     """Per-particle sums of the MPS operators (Eqs. 70-71), j != i, written to out[:, i]:
     0: n_i = sum w_ij; 1: sum r_ij^2 w_ij; 2: sum (phi_j - phi_i) w_ij;
     3, 4: sum (phi_j - phi_i) (x_j - x_i) / r_ij^2 w_ij."""
@@ -145,7 +145,7 @@ def mps_sums(x, y, phi, length, kernel, dim, mode, order, start, x0, y0, cell_si
                     dy = y[j] - y[i]
                     r2 = dx * dx + dy * dy
                     w = evaluate(kernel, np.sqrt(r2), pair_length(length[i], length[j], mode),
-                                 dim)[0]
+                                 dim, ratio, scale)[0]
                     if w == 0.0:
                         continue
                     dphi = phi[j] - phi[i]
@@ -173,9 +173,9 @@ def _mps_moments(x, phi, length, kernel, pair_length):
         raise ValueError("smoothing lengths must be positive")
     cells = neighbors.build(px, py, float(length.max()))
     out = np.empty((5, n))
-    mps_sums(px, py, phi, length, kernel.kernel_id, dim, PAIR_LENGTHS[pair_length],
-             cells.order, cells.start, cells.origin_x, cells.origin_y, cells.cell_size,
-             cells.nx, cells.ny, out)
+    mps_sums(px, py, phi, length, kernel.kernel_id, dim, *kernel.params(dim),
+             PAIR_LENGTHS[pair_length], cells.order, cells.start, cells.origin_x,
+             cells.origin_y, cells.cell_size, cells.nx, cells.ny, out)
     return out, dim
 
 
@@ -291,9 +291,9 @@ def _moments(x, phi, mass, length, kernel, pair_length, cutoff):
     reach = kernel.radius(cutoff)
     cells = neighbors.build(px, py, reach * float(length.max()))
     out = np.empty((6, n))
-    particle_sums(px, py, phi, mass, length, kernel.kernel_id, dim, PAIR_LENGTHS[pair_length],
-                  reach, cells.order, cells.start, cells.origin_x, cells.origin_y,
-                  cells.cell_size, cells.nx, cells.ny, out)
+    particle_sums(px, py, phi, mass, length, kernel.kernel_id, dim, *kernel.params(dim),
+                  PAIR_LENGTHS[pair_length], reach, cells.order, cells.start,
+                  cells.origin_x, cells.origin_y, cells.cell_size, cells.nx, cells.ny, out)
     return out, dim
 
 
@@ -358,7 +358,7 @@ def blob_field(targets, positions, strength, length, kernel=None, cutoff=DEFAULT
         return out[0], out[1]
     reach = kernel.radius(cutoff)
     cells = neighbors.build(xs, ys, reach * float(length.max()))
-    field_sums(xt, yt, xs, ys, strength, length, kernel.kernel_id, dim, reach, cells.order,
-               cells.start, cells.origin_x, cells.origin_y, cells.cell_size, cells.nx,
-               cells.ny, out)
+    field_sums(xt, yt, xs, ys, strength, length, kernel.kernel_id, dim, *kernel.params(dim),
+               reach, cells.order, cells.start, cells.origin_x, cells.origin_y,
+               cells.cell_size, cells.nx, cells.ny, out)
     return out[0], out[1]

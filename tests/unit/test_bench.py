@@ -10,7 +10,7 @@ def synthetic_rows():
         rows.append({"method": "direct", "n": n, "tolerance": "", "seconds": 1e-9 * n * n,
                      "repeats": 3, "pairs_per_second": 1e9, "relative_error": "",
                      "peak_memory_mib": 100.0})
-        for name in ("plain_exp", "plain_expm1", "numpy"):
+        for name in ("plain_exp", "plain_exp_shuffled", "plain_expm1", "numpy"):
             rows.append({"method": name, "n": n, "tolerance": "", "seconds": 1e-8 * n * n,
                          "repeats": 3, "pairs_per_second": 1e8, "relative_error": "",
                          "peak_memory_mib": 100.0})

@@ -79,3 +79,51 @@ def test_truncation_radius_bounds_the_kernel():
 def test_unknown_kernel_names_the_choices():
     with pytest.raises(KeyError, match="gaussian"):
         kernels.get("cubic")
+
+
+@pytest.mark.parametrize("form", ["poly", "cos"])
+@pytest.mark.parametrize("ratio", [2.0, 4.0, 8.0])
+def test_c1_gaussians_are_normalised_for_any_ratio(form, ratio):
+    k = kernels.gaussian_c1(form, ratio)
+    h = 0.9
+    one_d = 2 * integrate.quad(lambda r: k.w(r, h, dim=1), 0, h, epsabs=1e-14)[0]
+    two_d = integrate.quad(lambda r: 2 * math.pi * r * k.w(r, h, dim=2), 0, h, epsabs=1e-14)[0]
+    assert one_d == pytest.approx(1.0, abs=1e-10)
+    assert two_d == pytest.approx(1.0, abs=1e-10)
+
+
+@pytest.mark.parametrize("ratio", [2.0, 4.0, 8.0])
+def test_c1_poly_derivatives_are_those_of_eq_92(ratio):
+    k = kernels.gaussian_c1("poly", ratio)
+    h = 0.8
+    g = h / ratio
+    x = np.linspace(0.0, 0.999 * h, 57)
+    alpha = k.w(0.0, h, dim=1)  # w(0) = alpha in Eq. 90a
+    e = np.exp(-x ** 2 / (2 * g ** 2))
+    w1 = alpha * (-(4 / h ** 2 + 1 / g ** 2) * x + (4 / h ** 4 + 2 / (g ** 2 * h ** 2)) * x ** 3
+                  - x ** 5 / (g ** 2 * h ** 4)) * e
+    w2 = alpha * (-(4 / h ** 2 + 1 / g ** 2)
+                  + (12 / h ** 4 + 10 / (g ** 2 * h ** 2) + 1 / g ** 4) * x ** 2
+                  - (9 / (g ** 2 * h ** 4) + 2 / (g ** 4 * h ** 2)) * x ** 4
+                  + x ** 6 / (g ** 4 * h ** 4)) * e
+    assert np.allclose(k.dw(x, h, dim=1), w1, rtol=1e-12, atol=1e-12 * np.abs(w1).max())
+    assert np.allclose(k.d2w(x, h, dim=1), w2, rtol=1e-12, atol=1e-12 * np.abs(w2).max())
+    # Eq. 91 by quadrature, and C1 at the edge of the support
+    q = integrate.quad(lambda s: math.exp(-(h * s) ** 2 / (2 * g ** 2)) * (1 - s * s) ** 2, 0, 1)[0]
+    assert alpha == pytest.approx(1.0 / (2 * h * q), rel=1e-12)
+    assert abs(k.w(h * (1 - 1e-9), h, 1)) < 1e-12 and abs(k.dw(h * (1 - 1e-9), h, 1)) < 1e-8
+
+
+def test_c1_gaussian_tends_to_the_gaussian_for_wide_support():
+    gamma = 0.5
+    k = kernels.gaussian_c1("cos", 12.0)
+    r = np.linspace(0, 3 * gamma, 30)
+    exact = kernels.get("gaussian").w(r, gamma, dim=1)
+    assert np.abs(k.w(r, 12.0 * gamma, dim=1) - exact).max() < 0.03 * exact.max()
+
+
+def test_c1_gaussian_rejects_bad_parameters():
+    with pytest.raises(ValueError, match="form"):
+        kernels.gaussian_c1("spline")
+    with pytest.raises(ValueError, match="ratio"):
+        kernels.gaussian_c1("poly", -1.0)
