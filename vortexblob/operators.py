@@ -179,19 +179,33 @@ def _mps_moments(x, phi, length, kernel, pair_length):
     return out, dim
 
 
+def mps_derivatives(x, phi, length, kernel=None, pair_length="j"):
+    """(mps_gradient, mps_laplacian) from one pass over the neighbours."""
+    out, dim = _mps_moments(x, phi, length, kernel, pair_length)
+    return _mps_gradient(out, dim, x), _mps_laplacian(out, dim)
+
+
+def _mps_gradient(out, dim, x):
+    return _shape_vector((dim * out[3:5] / out[0]).T, x)
+
+
+def _mps_laplacian(out, dim):
+    lam = out[1] / out[0]
+    return 2.0 * dim * out[2] / (lam * out[0])
+
+
 def mps_gradient(x, phi, length, kernel=None, pair_length="j"):
     """(grad phi)_i = d / n_i sum_{j != i} (phi_j - phi_i) (x_j - x_i) / r_ij^2 w_ij,
     Eq. 70a (d = 1 there) with n_i of Eq. 71a."""
     out, dim = _mps_moments(x, phi, length, kernel, pair_length)
-    return _shape_vector((dim * out[3:5] / out[0]).T, x)
+    return _mps_gradient(out, dim, x)
 
 
 def mps_laplacian(x, phi, length, kernel=None, pair_length="j"):
     """(lap phi)_i = 2 d / (lambda_i n_i) sum_{j != i} (phi_j - phi_i) w_ij, Eq. 70b
     (d = 1 there), lambda_i = sum r_ij^2 w_ij / n_i (Eq. 71b)."""
     out, dim = _mps_moments(x, phi, length, kernel, pair_length)
-    lam = out[1] / out[0]
-    return 2.0 * dim * out[2] / (lam * out[0])
+    return _mps_laplacian(out, dim)
 
 
 @njit(inline="always", cache=True)
@@ -321,8 +335,24 @@ def sph_gradient(x, phi, mass, density, length, kernel=None, pair_length="j",
                  cutoff=DEFAULT_CUTOFF):
     """[grad phi]_i = -1/rho_i sum_{j != i} w'(r_ij) e_ij (phi_i - phi_j) M_j, Eq. 28."""
     out, _ = _moments(x, phi, mass, length, kernel, pair_length, cutoff)
-    density = _per_particle(density, out.shape[1], "density")
-    return _shape_vector((-out[3:5] / density).T, x)
+    return _sph_gradient(out, _per_particle(density, out.shape[1], "density"), x)
+
+
+def _sph_gradient(out, rho, x):
+    return _shape_vector((-out[3:5] / rho).T, x)
+
+
+def _sph_laplacian(out, rho):
+    g_dot_d = out[3] * out[1] + out[4] * out[2]
+    return (-out[5] + 2.0 * g_dot_d / rho) / rho
+
+
+def sph_derivatives(x, phi, mass, density, length, kernel=None, pair_length="j",
+                    cutoff=DEFAULT_CUTOFF):
+    """(sph_gradient, sph_laplacian) from one pass over the neighbours."""
+    out, _ = _moments(x, phi, mass, length, kernel, pair_length, cutoff)
+    rho = _per_particle(density, out.shape[1], "density")
+    return _sph_gradient(out, rho, x), _sph_laplacian(out, rho)
 
 
 def sph_laplacian(x, phi, mass, density, length, kernel=None, pair_length="j",
@@ -335,9 +365,7 @@ def sph_laplacian(x, phi, mass, density, length, kernel=None, pair_length="j",
     `particle_sums` (equivalently -A_i - 2 [grad phi]_i . [grad rho]_i).
     """
     out, _ = _moments(x, phi, mass, length, kernel, pair_length, cutoff)
-    rho = _per_particle(density, out.shape[1], "density")
-    g_dot_d = out[3] * out[1] + out[4] * out[2]
-    return (-out[5] + 2.0 * g_dot_d / rho) / rho
+    return _sph_laplacian(out, _per_particle(density, out.shape[1], "density"))
 
 
 def blob_field(targets, positions, strength, length, kernel=None, cutoff=DEFAULT_CUTOFF):

@@ -165,3 +165,21 @@ def test_mps_laplacian_of_a_quadratic_on_a_2d_lattice():
     # on a symmetric lattice the d-dimensional forms are exact for quadratics / linears
     assert np.allclose(lap[inside], 8.0, rtol=1e-10)
     assert np.allclose(grad[inside], [1.0, -2.0], rtol=1e-10)
+
+
+@pytest.mark.parametrize("dim", [1, 2])
+def test_one_pass_derivatives_equal_the_separate_operators(rng, dim):
+    points = rng.random((60, dim)) * 2.0
+    x = points[:, 0] if dim == 1 else points
+    phi = np.cos(3 * points.sum(axis=1))
+    length = 0.3 + 0.1 * rng.random(60)
+    mass = 0.05 + 0.05 * rng.random(60)
+    grad, lap = operators.sph_derivatives(x, phi, mass, 1.3, length, K)
+    assert np.array_equal(grad, operators.sph_gradient(x, phi, mass, 1.3, length, K))
+    assert np.array_equal(lap, operators.sph_laplacian(x, phi, mass, 1.3, length, K))
+    mps = kernels.get("mps")
+    support = 2.0 * length  # every particle has neighbours: no 0 / 0
+    grad, lap = operators.mps_derivatives(x, phi, support, mps)
+    assert np.all(np.isfinite(grad)) and np.all(np.isfinite(lap))
+    assert np.array_equal(grad, operators.mps_gradient(x, phi, support, mps))
+    assert np.array_equal(lap, operators.mps_laplacian(x, phi, support, mps))
