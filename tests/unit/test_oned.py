@@ -1,0 +1,112 @@
+import math
+
+import numpy as np
+import pytest
+
+from vortexblob import kernels
+from vortexblob.oned import derivatives, meshes, operator_study
+
+L = 4.0
+
+
+@pytest.mark.parametrize("name", sorted(meshes.MESHES))
+def test_meshes_fill_the_domain_and_place_midpoints_by_eq_57(name):
+    dx = meshes.widths(name, 40, L)
+    x = meshes.midpoints(dx)
+    assert dx.sum() == pytest.approx(L, rel=1e-14) and np.all(dx > 0)
+    assert x[0] == pytest.approx(0.5 * dx[0])
+    assert np.allclose(np.diff(x), 0.5 * (dx[1:] + dx[:-1]), rtol=1e-13)
+
+
+def test_mesh_shapes_follow_table_2():
+    assert np.allclose(meshes.widths("regular"), 0.1)
+    g = meshes.widths("geometric")
+    assert np.allclose(g[1:] / g[:-1], 1.05)
+    a = meshes.widths("algebraic")
+    assert np.allclose(np.diff(a), np.diff(a)[0])
+    r = meshes.widths("random")
+    assert np.array_equal(r, meshes.widths("random"))  # seeded
+    assert r.max() / r.min() < 1.0625 and not np.array_equal(r, meshes.widths("random", seed=1))
+
+
+@pytest.mark.parametrize("mode", meshes.EXTENSIONS)
+def test_ghosts_continue_the_mesh_outwards(mode):
+    dx = meshes.widths("geometric", 20, L)
+    x = meshes.midpoints(dx)
+    gx, gdx = meshes.extend(x, dx, 3, mode)
+    assert np.all(gx[:3] < 0) and np.all(gx[3:] > L)
+    allx = np.sort(np.concatenate((gx, x)))
+    assert np.all(np.diff(allx) > 0)
+    if mode == "mirror":
+        assert np.allclose(gx[:3][::-1], -x[:3]) and np.allclose(gx[3:], 2 * L - x[::-1][:3])
+
+
+def test_sph0_on_the_regular_lattice_is_the_gaussian_smoothing_of_the_exact_derivatives():
+    """On the lattice (with ghosts) SPH0 with gamma = dx is the Gaussian-filtered derivative,
+    exp(-k^2 gamma^2 / 2) times the exact one, up to the aliases at K -+ k (K = 2 pi / dx),
+    which the m-th derivative amplifies by (K / k)^m (Poisson summation)."""
+    dx = meshes.widths("regular", 40, L)
+    x = meshes.midpoints(dx)
+    d1, d2 = derivatives.on_mesh(derivatives.METHODS["SPH0"], x, dx, L)
+    e1, e2 = derivatives.exact(x, L)
+    k = 2 * math.pi / L
+    big = 2 * math.pi / dx[0]
+    factor = math.exp(-0.5 * (k * dx[0]) ** 2)
+    for m, (got, want) in enumerate(((d1, e1), (d2, e2)), start=1):
+        alias = 2 * ((big + k) / k) ** m * math.exp(-0.5 * ((big - k) * dx[0]) ** 2)
+        error = np.abs(got - factor * want).max() / np.abs(want).max()
+        assert error < alias
+        assert error > 1e-3 * alias  # the aliases are there, not round-off
+
+
+def test_mps_on_the_regular_mesh_is_the_central_difference():
+    dx = meshes.widths("regular", 40, L)
+    x = meshes.midpoints(dx)
+    d1, d2 = derivatives.on_mesh(derivatives.METHODS["MPS"], x, dx, L)
+    e1, e2 = derivatives.exact(x, L)
+    kh = 2 * math.pi / L * dx[0]
+    assert np.allclose(d1, e1 * math.sin(kh) / kh, atol=1e-12)
+    assert np.allclose(d2, e2 * (2 - 2 * math.cos(kh)) / kh ** 2, atol=1e-11)
+
+
+def test_without_the_extension_the_ends_are_wrong():
+    dx = meshes.widths("regular", 40, L)
+    x = meshes.midpoints(dx)
+    e1, _ = derivatives.exact(x, L)
+    d1, _ = derivatives.on_mesh(derivatives.METHODS["SPH0"], x, dx, L, ghosts=0)
+    assert abs(d1[0] - e1[0]) > 0.3 * abs(e1[0])
+    assert np.abs(d1[10:30] - e1[10:30]).max() < 0.02 * np.abs(e1).max()
+
+
+def test_c1_gaussians_need_a_support_of_about_four_gamma():
+    """Section 7: h = 2 dx truncates the Gaussian (Laplacian error of order one); from
+    h = 4 dx on the error is the Gaussian's own smoothing, about 1 %."""
+    rows = {(r["form"], r["h_over_dx"]): r for r in operator_study.section7()[1]
+            if r["extended"]}
+    for form in ("poly", "cos"):
+        assert rows[(form, 2)]["lap_l2"] > 0.5
+        for ratio in (4, 8):
+            assert rows[(form, ratio)]["lap_l2"] < 0.02
+            assert rows[(form, ratio)]["grad_l2"] < 0.02
+
+
+def test_ratings_and_agreement_count():
+    assert derivatives.rate(0.01) == "o" and derivatives.rate(0.1) == "D"
+    assert derivatives.rate(0.5) == "x"
+    perfect = []
+    for method, ratings in derivatives.PAPER_TABLE4.items():
+        for mesh, mark in zip(derivatives.TABLE_MESHES, ratings):
+            perfect.append({"method": method, "mesh": mesh, "extended": True,
+                            "grad_l2": {"o": 0.01, "D": 0.1, "x": 1.0}[mark]})
+    assert derivatives.agreement(perfect, "grad_l2", derivatives.PAPER_TABLE4)[:2] == (20, 20)
+    assert derivatives.agreement(perfect, "grad_l2", derivatives.PAPER_TABLE5)[0] < 20
+
+
+def test_c1_method_runs_through_the_study():
+    k = kernels.gaussian_c1("poly", 4.0)
+    m = derivatives.Method("c1", k, 4.0, 4)
+    dx = meshes.widths("random", 40, L)
+    x = meshes.midpoints(dx)
+    d1, _ = derivatives.on_mesh(m, x, dx, L)
+    e1, _ = derivatives.exact(x, L)
+    assert derivatives.errors(d1, e1)[0] < 0.05
