@@ -34,7 +34,22 @@ def _parser():
     bench = sub.add_parser("bench", help="time the velocity methods and a full step against N")
     bench.add_argument("--quick", action="store_true", help="small sizes only (about a minute)")
     bench.add_argument("--out", default="runs/bench", help="output folder (default runs/bench)")
+    paper = sub.add_parser("paper1d", help="the paper's 1D studies: tables, figures, REPORT.md")
+    paper.add_argument("--out", default="runs/paper1d", help="output folder (default runs/paper1d)")
+    paper.add_argument("--workers", type=int, help="processes for the initial-value problems "
+                       "(default: one per core)")
     return parser
+
+
+def cmd_paper1d(args):
+    from .oned import report
+
+    headline = report.run(Path(args.out), workers=args.workers)
+    default = headline["agreement"][0]
+    print(f"paper1d: {default['total']} of {default['of']} of the paper's ratings reproduced "
+          f"under the default choices; {headline['wall_seconds']:.0f} s")
+    print(f"wrote {args.out}")
+    return EXIT_OK
 
 
 def cmd_study(args):
@@ -107,7 +122,8 @@ def main(argv=None):
 
     previous = signal.signal(signal.SIGTERM, _interrupt)
     try:
-        return {"run": cmd_run, "study": cmd_study, "bench": cmd_bench}[args.command](args)
+        return {"run": cmd_run, "study": cmd_study, "bench": cmd_bench,
+                "paper1d": cmd_paper1d}[args.command](args)
     except SceneError as error:
         print(f"error: {error}", file=sys.stderr)
         return EXIT_INPUT
