@@ -82,8 +82,12 @@ def velocity_rows(quick):
         n = len(g)
         repeats = 3 if n <= 16000 else 2
         if size in direct_sizes:
-            record("direct", n, median_time(_direct_kernel(biot_savart.velocity_direct, p, g, s),
-                                            repeats), repeats)
+            # the solver's direct sum (far loop + near cell-list pass where it pays), and
+            # its one-loop vectorised kernel alone
+            record("direct", n, median_time(
+                lambda: biot_savart.velocity(p, g, s, method="direct"), repeats), repeats)
+            record("direct_loop", n, median_time(
+                _direct_kernel(biot_savart.velocity_direct, p, g, s), repeats), repeats)
             exact = biot_savart.velocity(p, g, s, method="direct")
             single = biot_savart.velocity(p, g, s, method="direct", precision="float32")
             record("direct_float32", n, median_time(lambda: biot_savart.velocity(
@@ -185,12 +189,14 @@ def report(rows, steps) -> str:
     by = {(r["method"], int(r["n"])): float(r["seconds"]) for r in rows if r["tolerance"] == ""}
     lines.append("")
     for n in sorted({n for m, n in by if m == "plain_exp"}):
-        if ("direct", n) in by:
-            lines.append(f"- N = {n}: direct is {by[('plain_exp', n)] / by[('direct', n)]:.1f}x "
-                         f"the math.exp loop ({by[('plain_exp_shuffled', n)] / by[('direct', n)]:.1f}x "
-                         f"with shuffled sources), "
-                         f"{by[('plain_expm1', n)] / by[('direct', n)]:.1f}x "
-                         f"the math.expm1 loop, {by[('numpy', n)] / by[('direct', n)]:.1f}x NumPy")
+        for name in ("direct", "direct_loop"):
+            if (name, n) not in by:
+                continue
+            t = by[(name, n)]
+            lines.append(f"- N = {n}: {name} is {by[('plain_exp', n)] / t:.1f}x the math.exp "
+                         f"loop ({by[('plain_exp_shuffled', n)] / t:.1f}x with shuffled "
+                         f"sources), {by[('plain_expm1', n)] / t:.1f}x the math.expm1 loop, "
+                         f"{by[('numpy', n)] / t:.1f}x NumPy")
     for tol in FMM_TOLERANCES:
         n_cross, _ = crossover(rows, tol)
         lines.append(f"- FMM at tolerance {tol:g} beats the direct sum from N = {n_cross}")

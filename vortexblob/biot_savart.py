@@ -23,9 +23,10 @@ TWO_PI = 2.0 * math.pi
 METHODS = ("direct", "fmm", "auto")
 
 #: Blob counts above which method "auto" takes the FMM, by pyfmmlib precision level:
-#: the measured crossovers (scripts/bench_velocity.py), where the FMM's time drops below
-#: the direct sum's on 2 cores (levels 4 and 5 cost about twice levels 1 to 3).
-AUTO_CROSSOVER = {1: 16_000, 2: 16_000, 3: 16_000, 4: 32_000, 5: 32_000}
+#: the measured crossovers (`vortexblob bench`, 2 cores), where the FMM's time drops below
+#: the direct sum's: level 2 between N = 16,005 and 24,017, level 3 between 24,017 and
+#: 31,981, level 4 between 31,981 and 64,001 (levels 1 and 5 take their neighbours').
+AUTO_CROSSOVER = {1: 20_000, 2: 20_000, 3: 28_000, 4: 48_000, 5: 48_000}
 
 #: pyfmmlib's precision levels iprec and the relative accuracy each asks for.
 FMM_LEVELS = ((1, 0.5e-3), (2, 0.5e-6), (3, 0.5e-9), (4, 0.5e-12), (5, 0.5e-15))
@@ -160,6 +161,69 @@ def velocity_direct(xs, ys, gamma, half_inv_sigma2, xt, yt, u, v):
         v[i] = sv * inv_two_pi
 
 
+#: Beyond a = r^2 / 2 sigma^2 = FAR_EXPONENT the Gaussian part exp(-a) < 4.3e-18 of the
+#: kernel is below round-off: the pair is a point vortex.
+FAR_EXPONENT = 40.0
+
+
+@njit(parallel=True, fastmath={"reassoc", "contract"}, cache=True)
+def velocity_far(xs, ys, gamma, half_inv_sigma2, xt, yt, u, v):
+    """The point-vortex sum Gamma_j / (2 pi r^2) (-dy, dx) over the pairs with
+    r^2 / 2 sigma_j^2 > FAR_EXPONENT only (the others count zero), written to u, v: the
+    far part of the direct sum, without an exponential."""
+    inv_two_pi = 1.0 / TWO_PI
+    for i in prange(xt.size):
+        x = xt[i]
+        y = yt[i]
+        su = 0.0
+        sv = 0.0
+        for j in range(xs.size):
+            dx = x - xs[j]
+            dy = y - ys[j]
+            r2 = dx * dx + dy * dy
+            f = gamma[j] / r2 if r2 * half_inv_sigma2[j] > FAR_EXPONENT else 0.0
+            su -= f * dy
+            sv += f * dx
+        u[i] = su * inv_two_pi
+        v[i] = sv * inv_two_pi
+
+
+@njit(parallel=True, fastmath={"reassoc", "contract"}, cache=True)
+def near_sum(xs, ys, gamma, half_inv_sigma2, a_max, offset, xt, yt, order, start, x0, y0,
+             cell_size, nx, ny, u, v):
+    """Add Gamma_j (1 - exp(-a) - offset) / (2 pi r^2) (-dy, dx), a = r^2 / 2 sigma_j^2,
+    over the cell-list neighbours with 0 < a <= a_max, to u, v:
+    offset 0 with a_max = FAR_EXPONENT is the near part of the direct sum (the rest is
+    `velocity_far`); offset 1 with a_max = ln(1 / tolerance) the Gaussian correction of
+    a point-vortex far field (the FMM's)."""
+    inv_two_pi = 1.0 / TWO_PI
+    hmin = np.inf
+    for j in range(xs.size):
+        hmin = min(hmin, half_inv_sigma2[j])
+    search = np.sqrt(a_max / hmin)
+    for i in prange(xt.size):
+        x = xt[i]
+        y = yt[i]
+        su = 0.0
+        sv = 0.0
+        cx0, cx1, cy0, cy1 = neighbors.cell_range(x, y, search, x0, y0, cell_size, nx, ny)
+        for cx in range(cx0, cx1 + 1):
+            for cy in range(cy0, cy1 + 1):
+                c = cx * ny + cy
+                for k in range(start[c], start[c + 1]):
+                    j = order[k]
+                    dx = x - xs[j]
+                    dy = y - ys[j]
+                    r2 = dx * dx + dy * dy
+                    a = r2 * half_inv_sigma2[j]
+                    if r2 > 0.0 and a <= a_max:
+                        f = gamma[j] * (one_minus_exp(a) - offset) / r2
+                        su -= f * dy
+                        sv += f * dx
+        u[i] += su * inv_two_pi
+        v[i] += sv * inv_two_pi
+
+
 @njit(parallel=True, cache=True)
 def velocity_plain(xs, ys, gamma, sigma, xt, yt, u, v, use_expm1=False):
     """The same sum around math.exp (or math.expm1): the scalar loops LLVM does not
@@ -180,39 +244,6 @@ def velocity_plain(xs, ys, gamma, sigma, xt, yt, u, v, use_expm1=False):
                 sv += f * dx
         u[i] = su * inv_two_pi
         v[i] = sv * inv_two_pi
-
-
-@njit(parallel=True, fastmath={"reassoc", "contract"}, cache=True)
-def near_correction(xs, ys, gamma, half_inv_sigma2, reach, xt, yt, order, start, x0, y0,
-                    cell_size, nx, ny, u, v):
-    """Add the Gaussian part of the regularised kernel to point-vortex velocities:
-    - Gamma_j exp(-r^2 / 2 sigma_j^2) / (2 pi r^2) (-dy, dx) for the sources within
-    reach_j = sigma_j sqrt(2 ln(1 / tolerance)) of each target (cell-list neighbours).
-    """
-    inv_two_pi = 1.0 / TWO_PI
-    rmax = 0.0
-    for j in range(xs.size):
-        rmax = max(rmax, reach[j])
-    for i in prange(xt.size):
-        x = xt[i]
-        y = yt[i]
-        su = 0.0
-        sv = 0.0
-        cx0, cx1, cy0, cy1 = neighbors.cell_range(x, y, rmax, x0, y0, cell_size, nx, ny)
-        for cx in range(cx0, cx1 + 1):
-            for cy in range(cy0, cy1 + 1):
-                c = cx * ny + cy
-                for k in range(start[c], start[c + 1]):
-                    j = order[k]
-                    dx = x - xs[j]
-                    dy = y - ys[j]
-                    r2 = dx * dx + dy * dy
-                    if r2 > 0.0 and r2 < reach[j] * reach[j]:
-                        f = gamma[j] * (1.0 - one_minus_exp(r2 * half_inv_sigma2[j])) / r2
-                        su += f * dy
-                        sv -= f * dx
-        u[i] += su * inv_two_pi
-        v[i] += sv * inv_two_pi
 
 
 def fmm_level(tolerance):
@@ -250,27 +281,48 @@ def point_vortex_fmm(positions, circulation, targets, tolerance):
     return -field[1].real / TWO_PI, field[0].real / TWO_PI
 
 
+def add_near(positions, gamma, sigma, targets, a_max, offset, u, v):
+    """`near_sum` over cell lists of the sources sized to its search radius."""
+    xs = np.ascontiguousarray(positions[:, 0])
+    ys = np.ascontiguousarray(positions[:, 1])
+    cells = neighbors.build(xs, ys, float(sigma.max()) * math.sqrt(2.0 * a_max))
+    near_sum(xs, ys, gamma, 0.5 / (sigma * sigma), a_max, offset,
+             np.ascontiguousarray(targets[:, 0]), np.ascontiguousarray(targets[:, 1]),
+             cells.order, cells.start, cells.origin_x, cells.origin_y, cells.cell_size,
+             cells.nx, cells.ny, u, v)
+
+
+#: The direct sum is split into far (no exponential) and near parts when the near disc
+#: r <= sqrt(2 FAR_EXPONENT) sigma covers less than this fraction of the blobs' box:
+#: measured on 2 cores, the split is 1.10x faster at a fraction of 0.051, 1.42x at 0.025,
+#: 1.89x at 0.0063, and 1.22x slower at 0.10 (the cell-list pass does not pay).
+SPLIT_BELOW = 0.05
+
+
+def near_fraction(positions, sigma):
+    """Area of the near disc over the area of the sources' bounding box (at most 1)."""
+    if positions.shape[0] < 2:
+        return 1.0
+    span = positions.max(axis=0) - positions.min(axis=0)
+    box = max(float(span[0]) * float(span[1]), float(span.max()) ** 2 * 1e-6, 1e-300)
+    return min(1.0, math.pi * 2.0 * FAR_EXPONENT * float(sigma.max()) ** 2 / box)
+
+
 def velocity_fmm(positions, gamma, sigma, targets, tolerance):
     """Regularised velocity = point-vortex far field (FMM) + Gaussian near correction."""
     u, v = point_vortex_fmm(positions, gamma, targets, tolerance)
     u = np.ascontiguousarray(u)
     v = np.ascontiguousarray(v)
-    reach = sigma * math.sqrt(2.0 * math.log(1.0 / tolerance))
-    xs = np.ascontiguousarray(positions[:, 0])
-    ys = np.ascontiguousarray(positions[:, 1])
     tgt = positions if targets is None else targets
-    cells = neighbors.build(xs, ys, float(reach.max()))
-    near_correction(xs, ys, gamma, 0.5 / (sigma * sigma), reach,
-                    np.ascontiguousarray(tgt[:, 0]), np.ascontiguousarray(tgt[:, 1]),
-                    cells.order, cells.start, cells.origin_x, cells.origin_y, cells.cell_size,
-                    cells.nx, cells.ny, u, v)
+    add_near(positions, gamma, sigma, tgt, math.log(1.0 / tolerance), 1.0, u, v)
     # A target on a source (or two coincident blobs) makes the point-vortex sum
     # singular there: those few points are summed directly.
     bad = np.flatnonzero(~(np.isfinite(u) & np.isfinite(v)))
     if bad.size:
         ub = np.empty(bad.size)
         vb = np.empty(bad.size)
-        velocity_direct(xs, ys, gamma, 0.5 / (sigma * sigma),
+        velocity_direct(np.ascontiguousarray(positions[:, 0]),
+                        np.ascontiguousarray(positions[:, 1]), gamma, 0.5 / (sigma * sigma),
                         np.ascontiguousarray(tgt[bad, 0]), np.ascontiguousarray(tgt[bad, 1]),
                         ub, vb)
         u[bad], v[bad] = ub, vb
@@ -326,7 +378,9 @@ def velocity_numpy(positions, circulation, core_radius, chunk=512):
 PRECISIONS = ("float64", "float32")
 
 
-def _direct(positions, gamma, sigma, targets, precision):
+def _direct(positions, gamma, sigma, targets, precision, split=True):
+    """The direct sum; in float64, split into `velocity_far` and the near part where
+    the near disc is a small part of the blob set (exact either way)."""
     u = np.empty(targets.shape[0])
     v = np.empty(targets.shape[0])
     if precision == "float32":
@@ -336,6 +390,11 @@ def _direct(positions, gamma, sigma, targets, precision):
         t = targets - center
         velocity_direct32(f32(p[:, 0]), f32(p[:, 1]), f32(gamma), f32(0.5 / (sigma * sigma)),
                           f32(t[:, 0]), f32(t[:, 1]), u, v)
+    elif split and near_fraction(positions, sigma) < SPLIT_BELOW:
+        velocity_far(np.ascontiguousarray(positions[:, 0]), np.ascontiguousarray(positions[:, 1]),
+                     gamma, 0.5 / (sigma * sigma), np.ascontiguousarray(targets[:, 0]),
+                     np.ascontiguousarray(targets[:, 1]), u, v)
+        add_near(positions, gamma, sigma, targets, FAR_EXPONENT, 0.0, u, v)
     else:
         velocity_direct(np.ascontiguousarray(positions[:, 0]),
                         np.ascontiguousarray(positions[:, 1]), gamma, 0.5 / (sigma * sigma),

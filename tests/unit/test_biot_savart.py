@@ -115,3 +115,49 @@ def test_float32_storage_keeps_1e_6_accuracy_far_from_the_origin(rng):
     finally:
         numba.set_num_threads(before)
     assert np.array_equal(one, u)
+
+
+def split_sets(rng):
+    n = 1500
+    yield "uniform", 4.0 * rng.random((n, 2)), rng.normal(size=n), np.full(n, 0.01)
+    yield "mixed cores", 4.0 * rng.random((n, 2)), rng.normal(size=n), 0.002 + 0.01 * rng.random(n)
+    p = np.repeat(4.0 * rng.random((n // 2, 2)), 2, axis=0)
+    yield "coincident", p, rng.normal(size=p.shape[0]), np.full(p.shape[0], 0.01)
+
+
+def test_far_near_split_is_the_same_sum_to_round_off(rng):
+    for name, p, g, s in split_sets(rng):
+        assert biot_savart.near_fraction(p, s) < biot_savart.SPLIT_BELOW, name
+        targets = np.vstack([p[:50], 4.0 * rng.random((50, 2))])
+        for t in (p, targets):
+            split = biot_savart._direct(p, g, s, t, "float64", split=True)
+            single = biot_savart._direct(p, g, s, t, "float64", split=False)
+            ref = biot_savart.velocity_reference(p, g, s, t)
+            assert np.abs(split - ref).max() <= 1e-14 * np.abs(ref).max(), name
+            assert np.abs(split - single).max() <= 1e-14 * np.abs(ref).max(), name
+
+
+def test_far_part_leaves_out_exactly_the_near_pairs():
+    p = np.array([[0.0, 0.0], [1.0, 0.0]])
+    sigma = np.array([1.0, 1.0])
+    u = np.zeros(2)
+    v = np.zeros(2)
+    for r, counted in ((math.sqrt(2 * biot_savart.FAR_EXPONENT) * 0.999, False),
+                       (math.sqrt(2 * biot_savart.FAR_EXPONENT) * 1.001, True)):
+        q = p * r
+        biot_savart.velocity_far(q[:, 0].copy(), q[:, 1].copy(), np.ones(2), 0.5 / sigma ** 2,
+                                 q[:, 0].copy(), q[:, 1].copy(), u, v)
+        assert (v[1] != 0.0) == counted
+
+
+def test_split_sum_is_independent_of_the_thread_count(rng):
+    p, g, s = 4.0 * rng.random((3000, 2)), rng.normal(size=3000), np.full(3000, 0.01)
+    before = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = biot_savart.velocity(p, g, s, method="direct")
+        numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+        many = biot_savart.velocity(p, g, s, method="direct")
+    finally:
+        numba.set_num_threads(before)
+    assert np.array_equal(one, many)
