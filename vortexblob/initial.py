@@ -30,6 +30,14 @@ from .scene import SceneError, build, key, positive
 
 log = logging.getLogger(__name__)
 
+#: A Gaussian element is deconvolved (sampled at core r_c^2 - 2 sigma^2) only where that
+#: core is at least sigma, r_c^2 >= 3 sigma^2: narrower particle values carry detail at
+#: wavenumbers q > 1 / sigma, which the blob field hides and the `sph` scheme damps only
+#: by exp(-sigma^2 q^2 / 2); at nu t >> sigma^2 it outlives the physical decay and
+#: misleads the population control (measured: Gaussian r_c = 0.3, h = 0.1, overlap 2,
+#: nu = 2 drifted 7 % deconvolved, 0.9 % sampled).
+DECONVOLVE_MIN = 3.0
+
 ELEMENTS = Registry("vortex type")
 
 
@@ -135,12 +143,13 @@ class GaussianElement(Element):
         core2 = self.core2(scene)
         if scene.discretization.initialization == "exact":
             sigma = scene.discretization.core_radius
-            if core2 > 2.0 * sigma * sigma:
+            if core2 >= DECONVOLVE_MIN * sigma * sigma:
                 core2 -= 2.0 * sigma * sigma
             else:
-                log.warning("%s core r_c = %.3g is not wider than the blobs (sqrt(2) sigma = "
-                            "%.3g): sampling it instead of deconvolving", self.type,
-                            math.sqrt(core2), math.sqrt(2.0) * sigma)
+                log.warning("%s core r_c = %.3g is under sqrt(3) sigma = %.3g: the deconvolved "
+                            "core sqrt(r_c^2 - 2 sigma^2) would be narrower than the blobs; "
+                            "sampling the field instead", self.type, math.sqrt(core2),
+                            math.sqrt(DECONVOLVE_MIN) * sigma)
         return self.field(points, core2)
 
     @property

@@ -83,3 +83,17 @@ def test_population_control_drops_negligible_blobs(rng):
     cut_p, cut_c = remesh.remesh(positions, circulation, 0.05, threshold=1e-3)
     assert len(cut_c) < len(full_c)
     assert np.abs(cut_c).min() > 1e-3 * np.abs(full_c).max()
+
+
+def test_exact_initialisation_samples_where_the_deconvolved_core_would_be_narrower_than_sigma(
+        caplog):
+    """r_c^2 = 4 nu t = 0.04: with sigma = 0.1 (h = 0.05, overlap 2) the deconvolved core
+    sqrt(0.04 - 0.02) = 0.14 >= sigma is used; with sigma = 0.12 (overlap 2.4) it would be
+    0.089 < sigma, so the field is sampled as is and a warning says so."""
+    wide = Simulation(lamb_oseen_scene(h=0.05, overlap=2.0, threshold=1e-12))
+    assert wide.errors()["l2"] < 1e-6
+    with caplog.at_level("WARNING"):
+        narrow = Simulation(lamb_oseen_scene(h=0.05, overlap=2.4, threshold=1e-12))
+    assert "sampling the field instead" in caplog.text
+    # sampled: the blob field has core r_c^2 + 2 sigma^2, an O(sigma^2) error
+    assert narrow.errors()["l2"] > 1e-2
