@@ -15,6 +15,16 @@ def test_pse_error_is_second_order_in_h():
     assert order == pytest.approx(2.0, abs=0.3)
 
 
+@pytest.mark.slow
+def test_pse4_is_fourth_order_where_remeshing_and_distortion_are_not_the_limit():
+    """No remeshing over a short time, rk4 at a small step, fine spacings (the PSE width
+    eps = sqrt(2) sigma against r_c = 0.2 goes from 0.21 to 0.11): measured 3.87."""
+    order, errors = fitted_order("pse4", [0.03, 0.021, 0.015], nu=0.02, start=0.5, end=0.6,
+                                 dt=0.005, integrator="rk4", remesh=0, threshold=1e-10)
+    assert order > 3.7
+    assert errors[-1] < 1e-5
+
+
 @pytest.mark.parametrize("scheme", ["pse", "pse4"])
 def test_pse_conserves_circulation_to_round_off(scheme):
     sim = Simulation(scene_with(scheme, nu=0.02, start=0.5, end=0.7, h=0.04, dt=0.025,
