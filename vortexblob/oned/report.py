@@ -176,7 +176,7 @@ def report_text(rows5, rows6, rows7, t4, t5, agreement, scan, ivp_rows, burgers_
         "",
         "Without the extension of region the boundary particles miss half their neighbours and "
         "the errors are O(1) there; with N_end_cor = 8 ghosts a side carrying the exact phi the "
-        "regular-mesh error is the kernel's smoothing error exp(-k^2 gamma^2 / 2) - 1 = "
+        "regular-mesh error is the kernel's smoothing error 1 - exp(-k^2 gamma^2 / 2) = "
         f"{1 - math.exp(-0.5 * (2 * math.pi / 4 * 0.05) ** 2):.2e} for both derivatives "
         "(k = 2 pi / L).",
         "",
