@@ -161,16 +161,28 @@ def velocity_direct(xs, ys, gamma, half_inv_sigma2, xt, yt, u, v):
         v[i] = sv * inv_two_pi
 
 
-#: Beyond a = r^2 / 2 sigma^2 = FAR_EXPONENT the Gaussian part exp(-a) < 4.3e-18 of the
-#: kernel is below round-off: the pair is a point vortex.
+#: The direct sum's far loop treats a pair as a point vortex beyond a = r^2 / 2 sigma^2 =
+#: FAR_EXPONENT (exp(-a) < 4.3e-18 there, below round-off), and ramps that weight in
+#: linearly from RAMP_START: a pair that the far and near loops, with their own roundings
+#: (float32 in the far loop, if asked), see at slightly different a then costs only the
+#: ramp's slope times the rounding, 1 / 20 of it, not the whole pair.
 FAR_EXPONENT = 40.0
+RAMP_START = 20.0
+
+
+@njit(inline="always", cache=True)
+def ramp(a, lo, hi):
+    """0 below lo, 1 above hi, linear between."""
+    return min(max((a - lo) / (hi - lo), 0.0), 1.0)
 
 
 @njit(parallel=True, fastmath={"reassoc", "contract"}, cache=True)
-def velocity_far(xs, ys, gamma, half_inv_sigma2, xt, yt, u, v):
-    """The point-vortex sum Gamma_j / (2 pi r^2) (-dy, dx) over the pairs with
-    r^2 / 2 sigma_j^2 > FAR_EXPONENT only (the others count zero), written to u, v: the
-    far part of the direct sum, without an exponential."""
+def velocity_far(xs, ys, gamma_per_width, half_inv_sigma2, lo, width, xt, yt, u, v):
+    """The point-vortex sum Gamma_j g(a) / (2 pi r^2) (-dy, dx), with the ramp
+    g = min(max(a - lo, 0), width) / width (lo = RAMP_START, lo + width = FAR_EXPONENT),
+    written to u, v: the far part of the direct sum, without an exponential.
+    gamma_per_width = Gamma / width; lo and width come in the inputs' precision, so that
+    float32 inputs keep the pair arithmetic in float32 (sums in float64)."""
     inv_two_pi = 1.0 / TWO_PI
     for i in prange(xt.size):
         x = xt[i]
@@ -181,7 +193,8 @@ def velocity_far(xs, ys, gamma, half_inv_sigma2, xt, yt, u, v):
             dx = x - xs[j]
             dy = y - ys[j]
             r2 = dx * dx + dy * dy
-            f = gamma[j] / r2 if r2 * half_inv_sigma2[j] > FAR_EXPONENT else 0.0
+            a = r2 * half_inv_sigma2[j]
+            f = gamma_per_width[j] * min(a - lo, width) / r2 if a > lo else 0.0 * width
             su -= f * dy
             sv += f * dx
         u[i] = su * inv_two_pi
@@ -189,13 +202,13 @@ def velocity_far(xs, ys, gamma, half_inv_sigma2, xt, yt, u, v):
 
 
 @njit(parallel=True, fastmath={"reassoc", "contract"}, cache=True)
-def near_sum(xs, ys, gamma, half_inv_sigma2, a_max, offset, xt, yt, order, start, x0, y0,
+def near_sum(xs, ys, gamma, half_inv_sigma2, a_max, lo, hi, xt, yt, order, start, x0, y0,
              cell_size, nx, ny, u, v):
-    """Add Gamma_j (1 - exp(-a) - offset) / (2 pi r^2) (-dy, dx), a = r^2 / 2 sigma_j^2,
-    over the cell-list neighbours with 0 < a <= a_max, to u, v:
-    offset 0 with a_max = FAR_EXPONENT is the near part of the direct sum (the rest is
-    `velocity_far`); offset 1 with a_max = ln(1 / tolerance) the Gaussian correction of
-    a point-vortex far field (the FMM's)."""
+    """Add Gamma_j (1 - exp(-a) - ramp(a, lo, hi)) / (2 pi r^2) (-dy, dx),
+    a = r^2 / 2 sigma_j^2, over the cell-list neighbours with 0 < a <= a_max, to u, v:
+    (lo, hi) = (RAMP_START, FAR_EXPONENT) with a_max = FAR_EXPONENT is the near part
+    of the direct sum (the rest is `velocity_far`); (-1, 0) with a_max = ln(1 / tolerance)
+    the Gaussian correction -exp(-a) of a point-vortex far field (the FMM's)."""
     inv_two_pi = 1.0 / TWO_PI
     hmin = np.inf
     for j in range(xs.size):
@@ -217,7 +230,7 @@ def near_sum(xs, ys, gamma, half_inv_sigma2, a_max, offset, xt, yt, order, start
                     r2 = dx * dx + dy * dy
                     a = r2 * half_inv_sigma2[j]
                     if r2 > 0.0 and a <= a_max:
-                        f = gamma[j] * (one_minus_exp(a) - offset) / r2
+                        f = gamma[j] * (one_minus_exp(a) - ramp(a, lo, hi)) / r2
                         su -= f * dy
                         sv += f * dx
         u[i] += su * inv_two_pi
@@ -281,12 +294,12 @@ def point_vortex_fmm(positions, circulation, targets, tolerance):
     return -field[1].real / TWO_PI, field[0].real / TWO_PI
 
 
-def add_near(positions, gamma, sigma, targets, a_max, offset, u, v):
+def add_near(positions, gamma, sigma, targets, a_max, lo, hi, u, v):
     """`near_sum` over cell lists of the sources sized to its search radius."""
     xs = np.ascontiguousarray(positions[:, 0])
     ys = np.ascontiguousarray(positions[:, 1])
     cells = neighbors.build(xs, ys, float(sigma.max()) * math.sqrt(2.0 * a_max))
-    near_sum(xs, ys, gamma, 0.5 / (sigma * sigma), a_max, offset,
+    near_sum(xs, ys, gamma, 0.5 / (sigma * sigma), a_max, lo, hi,
              np.ascontiguousarray(targets[:, 0]), np.ascontiguousarray(targets[:, 1]),
              cells.order, cells.start, cells.origin_x, cells.origin_y, cells.cell_size,
              cells.nx, cells.ny, u, v)
@@ -314,7 +327,7 @@ def velocity_fmm(positions, gamma, sigma, targets, tolerance):
     u = np.ascontiguousarray(u)
     v = np.ascontiguousarray(v)
     tgt = positions if targets is None else targets
-    add_near(positions, gamma, sigma, tgt, math.log(1.0 / tolerance), 1.0, u, v)
+    add_near(positions, gamma, sigma, tgt, math.log(1.0 / tolerance), -1.0, 0.0, u, v)
     # A target on a source (or two coincident blobs) makes the point-vortex sum
     # singular there: those few points are summed directly.
     bad = np.flatnonzero(~(np.isfinite(u) & np.isfinite(v)))
@@ -379,27 +392,35 @@ PRECISIONS = ("float64", "float32")
 
 
 def _direct(positions, gamma, sigma, targets, precision, split=True):
-    """The direct sum; in float64, split into `velocity_far` and the near part where
-    the near disc is a small part of the blob set (exact either way)."""
+    """The direct sum, split into `velocity_far` and the exact near part where the near
+    disc is a small part of the blob set, one loop otherwise. In float32 the coordinates
+    are taken about the blobs' mean (so that close pairs keep their separations) and the
+    pair arithmetic of the far loop or the one loop runs in float32, sums in float64; the
+    near part stays in float64."""
     u = np.empty(targets.shape[0])
     v = np.empty(targets.shape[0])
+    half_inv = 0.5 / (sigma * sigma)
     if precision == "float32":
         center = positions.mean(axis=0) if positions.shape[0] else np.zeros(2)
-        f32 = lambda a: np.ascontiguousarray(a, dtype=np.float32)  # noqa: E731
+        cast = lambda a: np.ascontiguousarray(a, dtype=np.float32)  # noqa: E731
         p = positions - center
         t = targets - center
-        velocity_direct32(f32(p[:, 0]), f32(p[:, 1]), f32(gamma), f32(0.5 / (sigma * sigma)),
-                          f32(t[:, 0]), f32(t[:, 1]), u, v)
-    elif split and near_fraction(positions, sigma) < SPLIT_BELOW:
-        velocity_far(np.ascontiguousarray(positions[:, 0]), np.ascontiguousarray(positions[:, 1]),
-                     gamma, 0.5 / (sigma * sigma), np.ascontiguousarray(targets[:, 0]),
-                     np.ascontiguousarray(targets[:, 1]), u, v)
-        add_near(positions, gamma, sigma, targets, FAR_EXPONENT, 0.0, u, v)
     else:
-        velocity_direct(np.ascontiguousarray(positions[:, 0]),
-                        np.ascontiguousarray(positions[:, 1]), gamma, 0.5 / (sigma * sigma),
-                        np.ascontiguousarray(targets[:, 0]), np.ascontiguousarray(targets[:, 1]),
-                        u, v)
+        cast = np.ascontiguousarray
+        p, t = positions, targets
+    args = (cast(p[:, 0]), cast(p[:, 1]), cast(gamma), cast(half_inv), cast(t[:, 0]),
+            cast(t[:, 1]), u, v)
+    if split and near_fraction(positions, sigma) < SPLIT_BELOW:
+        kind = np.float32 if precision == "float32" else np.float64
+        width = FAR_EXPONENT - RAMP_START
+        velocity_far(args[0], args[1], cast(gamma / width), args[3], kind(RAMP_START),
+                     kind(width), *args[4:])
+        add_near(positions, gamma, sigma, targets, FAR_EXPONENT, RAMP_START, FAR_EXPONENT,
+                 u, v)
+    elif precision == "float32":
+        velocity_direct32(*args)
+    else:
+        velocity_direct(*args)
     return np.column_stack((u, v))
 
 

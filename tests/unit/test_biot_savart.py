@@ -100,9 +100,11 @@ def test_numpy_baseline_is_the_same_sum(rng):
     assert np.abs(biot_savart.velocity_numpy(p, g, s) - ref).max() <= 1e-13 * np.abs(ref).max()
 
 
-def test_float32_storage_keeps_1e_6_accuracy_far_from_the_origin(rng):
+@pytest.mark.parametrize("sigma, split", [(0.01, True), (0.05, False)])
+def test_float32_storage_keeps_1e_6_accuracy_far_from_the_origin(rng, sigma, split):
     p = rng.normal(0.0, 0.3, (3000, 2)) + [1e4, -1e4]
-    g, s = rng.normal(size=3000), np.full(3000, 0.01)
+    g, s = rng.normal(size=3000), np.full(3000, sigma)
+    assert (biot_savart.near_fraction(p, s) < biot_savart.SPLIT_BELOW) == split
     p[1] = p[0]
     ref = biot_savart.velocity_reference(p, g, s, p[:300])
     u = biot_savart.velocity(p, g, s, method="direct", precision="float32")
@@ -137,17 +139,22 @@ def test_far_near_split_is_the_same_sum_to_round_off(rng):
             assert np.abs(split - single).max() <= 1e-14 * np.abs(ref).max(), name
 
 
-def test_far_part_leaves_out_exactly_the_near_pairs():
-    p = np.array([[0.0, 0.0], [1.0, 0.0]])
+def test_far_loop_ramps_in_below_the_cut_and_the_near_pass_makes_it_exact():
+    """Pair weight g = 0 below a = RAMP_START, 1 above FAR_EXPONENT, linear between; the
+    near pass adds 1 - exp(-a) - g, so that together they give the regularised kernel."""
     sigma = np.array([1.0, 1.0])
+    lo, hi = biot_savart.RAMP_START, biot_savart.FAR_EXPONENT
     u = np.zeros(2)
     v = np.zeros(2)
-    for r, counted in ((math.sqrt(2 * biot_savart.FAR_EXPONENT) * 0.999, False),
-                       (math.sqrt(2 * biot_savart.FAR_EXPONENT) * 1.001, True)):
-        q = p * r
-        biot_savart.velocity_far(q[:, 0].copy(), q[:, 1].copy(), np.ones(2), 0.5 / sigma ** 2,
-                                 q[:, 0].copy(), q[:, 1].copy(), u, v)
-        assert (v[1] != 0.0) == counted
+    for a, g in ((lo - 0.1, 0.0), (0.5 * (lo + hi), 0.5), (hi + 0.5, 1.0)):
+        r = math.sqrt(2 * a)
+        q = np.array([[0.0, 0.0], [r, 0.0]])
+        biot_savart.velocity_far(q[:, 0].copy(), q[:, 1].copy(), np.ones(2) / (hi - lo),
+                                 0.5 / sigma ** 2, lo, hi - lo, q[:, 0].copy(),
+                                 q[:, 1].copy(), u, v)
+        assert v[1] == pytest.approx(g / (2 * math.pi * r), rel=1e-12, abs=1e-300)
+        biot_savart.add_near(q, np.ones(2), sigma, q, hi, lo, hi, u, v)
+        assert v[1] == pytest.approx(-math.expm1(-a) / (2 * math.pi * r), rel=1e-14)
 
 
 def test_split_sum_is_independent_of_the_thread_count(rng):
