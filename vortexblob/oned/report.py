@@ -237,7 +237,10 @@ def report_text(rows5, rows6, rows7, t4, t5, agreement, scan, ivp_rows, burgers_
         "",
         "As in the paper, h = 2 dx truncates the Gaussian too early (the Laplacian's error is "
         "of order one), and h >= 4 dx is enough: with the extension both forms are within "
-        "about 1 % of the exact derivatives, the Gaussian's own smoothing error.",
+        "about 1 % of the exact derivatives, the Gaussian's own smoothing error. At h = 2 dx "
+        "the second neighbours sit on the edge of the support, where the C1 kernels' w'' "
+        "jumps (from 8 alpha exp(-h^2 / 2 gamma^2) / h^2 to 0 for Eq. 90a): the rounding of "
+        "the midpoints decides which of them count, hence the isolated spikes of Figure 20.",
         "",
         "## Section 6.3: initial-value problems (Figures 12-19)",
         "",
