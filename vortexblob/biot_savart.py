@@ -15,7 +15,7 @@ import math
 import numpy as np
 from llvmlite import ir
 from numba import njit, prange, types
-from numba.extending import intrinsic
+from numba.extending import intrinsic, overload
 
 from . import neighbors
 
@@ -112,29 +112,16 @@ def one_minus_exp32(a):
     return (np.float32(1.0) - p) + p * q
 
 
-@njit(parallel=True, fastmath={"reassoc", "contract"}, cache=True)
-def velocity_direct32(xs, ys, gamma, half_inv_sigma2, xt, yt, u, v):
-    """The direct sum with float32 storage and pair arithmetic, float64 accumulation.
+def one_minus_exp_of(a):
+    """1 - exp(-a) in the precision of a: `one_minus_exp` or `one_minus_exp32`."""
+    return -math.expm1(-a)
 
-    Coordinates should be relative to a nearby centre, so that float32 keeps the
-    separations of close pairs.
-    """
-    inv_two_pi = 1.0 / TWO_PI
-    for i in prange(xt.size):
-        x = xt[i]
-        y = yt[i]
-        su = 0.0
-        sv = 0.0
-        for j in range(xs.size):
-            dx = x - xs[j]
-            dy = y - ys[j]
-            r2 = dx * dx + dy * dy
-            f = gamma[j] * one_minus_exp32(r2 * half_inv_sigma2[j]) / r2 \
-                if r2 > np.float32(0.0) else np.float32(0.0)
-            su -= np.float64(f * dy)
-            sv += np.float64(f * dx)
-        u[i] = su * inv_two_pi
-        v[i] = sv * inv_two_pi
+
+@overload(one_minus_exp_of, inline="always")
+def _one_minus_exp_of(a):
+    if a == types.float32:
+        return lambda a: one_minus_exp32(a)
+    return lambda a: one_minus_exp(a)
 
 
 @njit(parallel=True, fastmath={"reassoc", "contract"}, cache=True)
@@ -142,7 +129,9 @@ def velocity_direct(xs, ys, gamma, half_inv_sigma2, xt, yt, u, v):
     """Eq. 38 volume term at the targets, O(Ns Nt), with a vectorised exponential.
 
     half_inv_sigma2 = 1 / (2 sigma_j^2). One thread per target, each summing its
-    sources in the same (vectorised) order: same result for any thread count.
+    sources in the same (vectorised) order: same result for any thread count. float32
+    inputs run the pair arithmetic in float32 (sums in float64); their coordinates should
+    be relative to a nearby centre, so that close pairs keep their separations.
     """
     inv_two_pi = 1.0 / TWO_PI
     for i in prange(xt.size):
@@ -154,7 +143,7 @@ def velocity_direct(xs, ys, gamma, half_inv_sigma2, xt, yt, u, v):
             dx = x - xs[j]
             dy = y - ys[j]
             r2 = dx * dx + dy * dy
-            f = gamma[j] * one_minus_exp(r2 * half_inv_sigma2[j]) / r2 if r2 > 0.0 else 0.0
+            f = gamma[j] * one_minus_exp_of(r2 * half_inv_sigma2[j]) / r2 if r2 > 0.0 else 0.0
             su -= f * dy
             sv += f * dx
         u[i] = su * inv_two_pi
@@ -417,8 +406,6 @@ def _direct(positions, gamma, sigma, targets, precision, split=True):
                      kind(width), *args[4:])
         add_near(positions, gamma, sigma, targets, FAR_EXPONENT, RAMP_START, FAR_EXPONENT,
                  u, v)
-    elif precision == "float32":
-        velocity_direct32(*args)
     else:
         velocity_direct(*args)
     return np.column_stack((u, v))

@@ -70,7 +70,7 @@ def on_mesh(method, x, dx, domain=4.0, extension="continued", ghosts=None,
     density: None for rho = 1, else a function rho(x) prescribed at every particle.
     """
     count = method.n_end_cor if ghosts is None else ghosts
-    gx, gdx = meshes.extend(x, dx, count, extension) if count else (np.empty(0), np.empty(0))
+    gx, gdx = meshes.extend(x, dx, count, extension)
     allx = np.concatenate((x, gx))
     alldx = np.concatenate((dx, gdx))
     rho = 1.0 if density is None else density(allx)

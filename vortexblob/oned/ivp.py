@@ -295,11 +295,12 @@ def lagrangian(problem, method_name, snapshots=6, n=None, lengths="current"):
     ghosts = problem.n_end_cor[method_name]
     nu = problem.viscosity
     widths = np.full(n, problem.length / n) if lengths == "initial" else None
+    gravity = gravity_acceleration(mass, problem.gravity)  # fixed while the order holds
 
     def rate(state, t):
         px, r, v = state
         grad, lap = particle_operators(method, px, r, mass, v, ghosts, widths)
-        dv = gravity_acceleration(mass, problem.gravity) + (nu * lap if nu else 0.0)
+        dv = gravity + (nu * lap if nu else 0.0)
         if problem.end_velocity is not None:
             dv[0] = dv[-1] = 0.0
         return v, -r * grad, dv
@@ -322,10 +323,11 @@ def lagrangian_reference(problem, n=801, snapshots=6):
     rho0, u = problem.initial(x)
     mass = rho0 * problem.length / n
     nu = problem.viscosity
+    gravity = gravity_acceleration(mass, problem.gravity)  # fixed while the order holds
 
     def rate(state, t):
         px, _, v = state
-        dv = gravity_acceleration(mass, problem.gravity).copy()
+        dv = gravity.copy()
         if nu:
             ve = np.concatenate(([v[0]], v, [v[-1]]))
             xe = np.concatenate(([2 * px[0] - px[1]], px, [2 * px[-1] - px[-2]]))
