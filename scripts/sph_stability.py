@@ -3,16 +3,16 @@
     python scripts/sph_stability.py
 
 Predicted: the integrator's real stability interval over the spectral radius of the
-operator on the infinite lattice (`diffusion.sph_symbol_max`). Measured: bisection on
+operator on the infinite lattice (`stability.sph_symbol_max`). Measured: bisection on
 the diffusion number between runs on a 32 x 32 lattice patch that stay bounded and
-runs that grow (`diffusion.measured_limit`).
+runs that grow (`stability.measured_limit`).
 """
 
 from __future__ import annotations
 
 import logging
 
-from vortexblob import diffusion, integrators, scene as sc
+from vortexblob import diffusion, integrators, scene as sc, stability
 
 
 def scene_with_overlap(overlap):
@@ -27,11 +27,11 @@ def main():
     print("| overlap | integrator | predicted nu dt / h^2 | measured | predicted / overlap^2 |")
     print("|---|---|---|---|---|")
     for overlap in (0.5, 0.75, 1.0, 1.5, 2.0, 3.0):
-        scheme = diffusion.get("sph")(scene_with_overlap(overlap))
+        scheme = diffusion.build(scene_with_overlap(overlap))
         for name in ("euler", "rk2", "rk4"):
             integrator = integrators.get(name)
-            predicted = scheme.diffusion_limit(integrator)
-            measured = diffusion.measured_limit(scheme, integrator)
+            predicted = scheme.limit(integrator)
+            measured = stability.measured_limit(scheme, overlap, integrator)
             print(f"| {overlap} | {name} | {predicted:.4g} | {measured:.4g} | "
                   f"{predicted / overlap ** 2:.4g} |", flush=True)
 

@@ -1,6 +1,6 @@
 """vortexblob: 2D viscous vortex blob simulation and the SPH / MPS operators behind it."""
 
-__version__ = "0.1.0"
+from .version import __version__  # noqa: E402
 
 from . import cpu as _cpu  # noqa: E402
 

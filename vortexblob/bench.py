@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import biot_savart
+from . import baselines, biot_savart
 
 log = logging.getLogger(__name__)
 
@@ -73,8 +73,8 @@ def velocity_rows(quick):
         log.info("%-16s N=%8d tol=%-6s %.4g s", method, n, tolerance, seconds)
 
     warm = blob_set(200)
-    for kernel, flags in ((biot_savart.velocity_direct, ()), (biot_savart.velocity_plain, ()),
-                          (biot_savart.velocity_plain, (True,))):
+    for kernel, flags in ((biot_savart.velocity_direct, ()), (baselines.velocity_plain, ()),
+                          (baselines.velocity_plain, (True,))):
         _direct_kernel(kernel, *warm, *flags)()
     biot_savart.velocity(*warm, method="fmm")
     for size in sorted(set(direct_sizes) | set(slow_sizes)):
@@ -94,16 +94,16 @@ def velocity_rows(quick):
                 p, g, s, method="direct", precision="float32"), repeats), repeats,
                 error=float(np.abs(single - exact).max() / np.abs(exact).max()))
         if size in slow_sizes:
-            record("plain_exp", n, median_time(_direct_kernel(biot_savart.velocity_plain, p, g, s),
+            record("plain_exp", n, median_time(_direct_kernel(baselines.velocity_plain, p, g, s),
                                                repeats), repeats)
             # the same loop over the sources in random order: math.exp's underflow
             # branch is then unpredictable, and the scalar loop slows down
             order = np.random.default_rng(2).permutation(n)
             record("plain_exp_shuffled", n, median_time(_direct_kernel(
-                biot_savart.velocity_plain, p[order], g[order], s[order]), repeats), repeats)
+                baselines.velocity_plain, p[order], g[order], s[order]), repeats), repeats)
             record("plain_expm1", n, median_time(
-                _direct_kernel(biot_savart.velocity_plain, p, g, s, True), repeats), repeats)
-            record("numpy", n, median_time(lambda: biot_savart.velocity_numpy(p, g, s),
+                _direct_kernel(baselines.velocity_plain, p, g, s, True), repeats), repeats)
+            record("numpy", n, median_time(lambda: baselines.velocity_numpy(p, g, s),
                                            repeats), repeats)
     rng = np.random.default_rng(1)
     for n in fmm_sizes:

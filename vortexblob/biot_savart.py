@@ -13,11 +13,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from llvmlite import ir
-from numba import njit, prange, types
-from numba.extending import intrinsic, overload
+from numba import njit, prange
 
 from . import neighbors
+from .fastexp import one_minus_exp, one_minus_exp_of
 
 TWO_PI = 2.0 * math.pi
 METHODS = ("direct", "fmm", "auto")
@@ -30,98 +29,6 @@ AUTO_CROSSOVER = {1: 20_000, 2: 20_000, 3: 28_000, 4: 48_000, 5: 48_000}
 
 #: pyfmmlib's precision levels iprec and the relative accuracy each asks for.
 FMM_LEVELS = ((1, 0.5e-3), (2, 0.5e-6), (3, 0.5e-9), (4, 0.5e-12), (5, 0.5e-15))
-
-
-# Cody-Waite split of ln 2 and the Taylor coefficients of -expm1(-r) = r - r^2/2! + ...
-LN2_HI = 6.93147180369123816490e-01
-LN2_LO = 1.90821492927058770002e-10
-INV_LN2 = 1.44269504088896338700e+00
-_C = [-((-1.0) ** n) / math.factorial(n) for n in range(1, 14)]
-C1, C2, C3, C4, C5, C6, C7, C8, C9, C10, C11, C12, C13 = _C
-
-
-@intrinsic
-def _as_float64(typingctx, bits):
-    """Reinterpret the bits of an int64 as a float64 (an LLVM bitcast, which vectorises)."""
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], ir.DoubleType())
-
-    return types.float64(types.int64), codegen
-
-
-@njit(inline="always", cache=True)
-def one_minus_exp(a):
-    """1 - exp(-a) for a >= 0, to a few ulp, in arithmetic that LLVM vectorises.
-
-    a = k ln 2 + r with |r| <= ln 2 / 2, so 1 - exp(-a) = (1 - 2^-k) + 2^-k (1 - e^-r);
-    1 - e^-r by its Taylor polynomial to r^13 (no cancellation as a -> 0), 2^-k built
-    from its exponent bits. a is clamped at 40, where exp(-a) < 5e-18.
-    """
-    a = min(a, 40.0)
-    k = math.floor(a * INV_LN2 + 0.5)
-    r = (a - k * LN2_HI) - k * LN2_LO
-    q = C13
-    q = q * r + C12
-    q = q * r + C11
-    q = q * r + C10
-    q = q * r + C9
-    q = q * r + C8
-    q = q * r + C7
-    q = q * r + C6
-    q = q * r + C5
-    q = q * r + C4
-    q = q * r + C3
-    q = q * r + C2
-    q = q * r + C1
-    q = q * r
-    p = _as_float64((1023 - np.int64(k)) << 52)
-    return (1.0 - p) + p * q
-
-
-@intrinsic
-def _as_float32(typingctx, bits):
-    """Reinterpret the bits of an int32 as a float32."""
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], ir.FloatType())
-
-    return types.float32(types.int32), codegen
-
-
-_C32 = [np.float32(c) for c in _C[:8]]
-F1, F2, F3, F4, F5, F6, F7, F8 = _C32
-F_INV_LN2 = np.float32(INV_LN2)
-F_LN2 = np.float32(math.log(2.0))
-
-
-@njit(inline="always", cache=True)
-def one_minus_exp32(a):
-    """1 - exp(-a) in float32 arithmetic: the same reduction, Taylor to r^8, a <= 20."""
-    a = min(a, np.float32(20.0))
-    k = np.float32(math.floor(a * F_INV_LN2 + np.float32(0.5)))
-    r = a - k * F_LN2
-    q = F8
-    q = q * r + F7
-    q = q * r + F6
-    q = q * r + F5
-    q = q * r + F4
-    q = q * r + F3
-    q = q * r + F2
-    q = q * r + F1
-    q = q * r
-    p = _as_float32((np.int32(127) - np.int32(k)) << np.int32(23))
-    return (np.float32(1.0) - p) + p * q
-
-
-def one_minus_exp_of(a):
-    """1 - exp(-a) in the precision of a: `one_minus_exp` or `one_minus_exp32`."""
-    return -math.expm1(-a)
-
-
-@overload(one_minus_exp_of, inline="always")
-def _one_minus_exp_of(a):
-    if a == types.float32:
-        return lambda a: one_minus_exp32(a)
-    return lambda a: one_minus_exp(a)
 
 
 @njit(parallel=True, fastmath={"reassoc", "contract"}, cache=True)
@@ -190,9 +97,25 @@ def velocity_far(xs, ys, gamma_per_width, half_inv_sigma2, lo, width, xt, yt, u,
         v[i] = sv * inv_two_pi
 
 
+@njit(inline="always", cache=True)
+def _near_block(acc, order, k0, k1, data):
+    xs, ys, gamma, half_inv_sigma2, a_max, lo, hi, x, y = data
+    su, sv = acc
+    for k in range(k0, k1):
+        j = order[k]
+        dx = x - xs[j]
+        dy = y - ys[j]
+        r2 = dx * dx + dy * dy
+        a = r2 * half_inv_sigma2[j]
+        if r2 > 0.0 and a <= a_max:
+            f = gamma[j] * (one_minus_exp(a) - ramp(a, lo, hi)) / r2
+            su -= f * dy
+            sv += f * dx
+    return su, sv
+
+
 @njit(parallel=True, fastmath={"reassoc", "contract"}, cache=True)
-def near_sum(xs, ys, gamma, half_inv_sigma2, a_max, lo, hi, xt, yt, order, start, x0, y0,
-             cell_size, nx, ny, u, v):
+def near_sum(xs, ys, gamma, half_inv_sigma2, a_max, lo, hi, xt, yt, cells, u, v):
     """Add Gamma_j (1 - exp(-a) - ramp(a, lo, hi)) / (2 pi r^2) (-dy, dx),
     a = r^2 / 2 sigma_j^2, over the cell-list neighbours with 0 < a <= a_max, to u, v:
     (lo, hi) = (RAMP_START, FAR_EXPONENT) with a_max = FAR_EXPONENT is the near part
@@ -204,48 +127,10 @@ def near_sum(xs, ys, gamma, half_inv_sigma2, a_max, lo, hi, xt, yt, order, start
         hmin = min(hmin, half_inv_sigma2[j])
     search = np.sqrt(a_max / hmin)
     for i in prange(xt.size):
-        x = xt[i]
-        y = yt[i]
-        su = 0.0
-        sv = 0.0
-        cx0, cx1, cy0, cy1 = neighbors.cell_range(x, y, search, x0, y0, cell_size, nx, ny)
-        for cx in range(cx0, cx1 + 1):
-            for cy in range(cy0, cy1 + 1):
-                c = cx * ny + cy
-                for k in range(start[c], start[c + 1]):
-                    j = order[k]
-                    dx = x - xs[j]
-                    dy = y - ys[j]
-                    r2 = dx * dx + dy * dy
-                    a = r2 * half_inv_sigma2[j]
-                    if r2 > 0.0 and a <= a_max:
-                        f = gamma[j] * (one_minus_exp(a) - ramp(a, lo, hi)) / r2
-                        su -= f * dy
-                        sv += f * dx
+        su, sv = neighbors.gather(cells, xt[i], yt[i], search, _near_block, (0.0, 0.0),
+                                  (xs, ys, gamma, half_inv_sigma2, a_max, lo, hi, xt[i], yt[i]))
         u[i] += su * inv_two_pi
         v[i] += sv * inv_two_pi
-
-
-@njit(parallel=True, cache=True)
-def velocity_plain(xs, ys, gamma, sigma, xt, yt, u, v, use_expm1=False):
-    """The same sum around math.exp (or math.expm1): the scalar loops LLVM does not
-    vectorise, kept as baselines."""
-    inv_two_pi = 1.0 / TWO_PI
-    for i in prange(xt.size):
-        su = 0.0
-        sv = 0.0
-        for j in range(xs.size):
-            dx = xt[i] - xs[j]
-            dy = yt[i] - ys[j]
-            r2 = dx * dx + dy * dy
-            if r2 > 0.0:
-                a = 0.5 * r2 / (sigma[j] * sigma[j])
-                num = -math.expm1(-a) if use_expm1 else 1.0 - math.exp(-a)
-                f = gamma[j] * num / r2
-                su -= f * dy
-                sv += f * dx
-        u[i] = su * inv_two_pi
-        v[i] = sv * inv_two_pi
 
 
 def fmm_level(tolerance):
@@ -289,9 +174,8 @@ def add_near(positions, gamma, sigma, targets, a_max, lo, hi, u, v):
     ys = np.ascontiguousarray(positions[:, 1])
     cells = neighbors.build(xs, ys, float(sigma.max()) * math.sqrt(2.0 * a_max))
     near_sum(xs, ys, gamma, 0.5 / (sigma * sigma), a_max, lo, hi,
-             np.ascontiguousarray(targets[:, 0]), np.ascontiguousarray(targets[:, 1]),
-             cells.order, cells.start, cells.origin_x, cells.origin_y, cells.cell_size,
-             cells.nx, cells.ny, u, v)
+             np.ascontiguousarray(targets[:, 0]), np.ascontiguousarray(targets[:, 1]), cells,
+             u, v)
 
 
 #: The direct sum is split into far (no exponential) and near parts when the near disc
@@ -336,45 +220,6 @@ def choose_method(method, n_sources, tolerance=1e-8):
     if method == "auto":
         return "fmm" if n_sources > AUTO_CROSSOVER[fmm_level(tolerance)] else "direct"
     return method
-
-
-def velocity_reference(positions, circulation, core_radius, targets=None, chunk=2048):
-    """Slow NumPy evaluation of the same sum, for tests and baselines."""
-    positions = np.asarray(positions, float)
-    targets = positions if targets is None else np.asarray(targets, float)
-    gamma = np.broadcast_to(np.asarray(circulation, float), positions.shape[:1])
-    sigma2 = np.broadcast_to(np.asarray(core_radius, float), positions.shape[:1]) ** 2
-    out = np.empty((targets.shape[0], 2))
-    for lo in range(0, targets.shape[0], chunk):
-        t = targets[lo:lo + chunk]
-        dx = t[:, None, 0] - positions[None, :, 0]
-        dy = t[:, None, 1] - positions[None, :, 1]
-        r2 = dx * dx + dy * dy
-        a = 0.5 * r2 / sigma2
-        with np.errstate(divide="ignore", invalid="ignore"):
-            f = np.where(a < 1e-8, (0.5 / sigma2) * (1.0 - 0.5 * a), -np.expm1(-a) / r2)
-        f *= gamma / TWO_PI
-        out[lo:lo + chunk, 0] = -(f * dy).sum(axis=1)
-        out[lo:lo + chunk, 1] = (f * dx).sum(axis=1)
-    return out
-
-
-def velocity_numpy(positions, circulation, core_radius, chunk=512):
-    """The sum at the blobs in chunked, vectorised NumPy: the baseline a NumPy user writes."""
-    xs, ys = positions[:, 0], positions[:, 1]
-    gamma = np.asarray(circulation, float) / TWO_PI
-    half_inv = 0.5 / np.asarray(core_radius, float) ** 2
-    out = np.empty((xs.size, 2))
-    for lo in range(0, xs.size, chunk):
-        dx = xs[lo:lo + chunk, None] - xs[None, :]
-        dy = ys[lo:lo + chunk, None] - ys[None, :]
-        r2 = dx * dx + dy * dy
-        f = -np.expm1(-r2 * half_inv)
-        np.divide(f, r2, out=f, where=r2 > 0.0)
-        f *= gamma
-        out[lo:lo + chunk, 0] = -np.einsum("ij,ij->i", f, dy)
-        out[lo:lo + chunk, 1] = np.einsum("ij,ij->i", f, dx)
-    return out
 
 
 PRECISIONS = ("float64", "float32")

@@ -1,17 +1,19 @@
 """The `vortexblob` command: argument parsing and exit codes only.
 
-Exit codes: 0 done; 2 bad input; 3 numerical failure; 130 interrupted.
+Exit codes: 0 done; 1 internal error (a bug: one line, the traceback in DIR/error.log);
+2 bad input; 3 numerical failure; 130 interrupted.
 """
 
 from __future__ import annotations
 
 import argparse
 import logging
+import os
 import signal
 import sys
 from pathlib import Path
 
-EXIT_OK, EXIT_INPUT, EXIT_NUMERICAL, EXIT_INTERRUPTED = 0, 2, 3, 130
+EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_NUMERICAL, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 
 
 def _parser():
@@ -34,6 +36,8 @@ def _parser():
     bench = sub.add_parser("bench", help="time the velocity methods and a full step against N")
     bench.add_argument("--quick", action="store_true", help="small sizes only (about a minute)")
     bench.add_argument("--out", default="runs/bench", help="output folder (default runs/bench)")
+    plot = sub.add_parser("plot", help="redraw every figure of a run from its stored files")
+    plot.add_argument("run_dir", help="a run's output folder (finished or interrupted)")
     paper = sub.add_parser("paper1d", help="the paper's 1D studies: tables, figures, REPORT.md")
     paper.add_argument("--out", default="runs/paper1d", help="output folder (default runs/paper1d)")
     paper.add_argument("--workers", type=int, help="processes for the initial-value problems "
@@ -52,8 +56,23 @@ def cmd_paper1d(args):
     return EXIT_OK
 
 
+def cmd_plot(args):
+    from . import plotting
+    from .schema import InputError
+
+    out = Path(args.run_dir)
+    missing = [name for name in ("run.json", "diagnostics.csv", "particles.pvd")
+               if not (out / name).is_file()]
+    if missing:
+        raise InputError(f"{out}: not a run folder (no {', '.join(missing)})")
+    written = plotting.run_figures(out)
+    print(f"wrote {', '.join(written)} in {out}")
+    return EXIT_OK
+
+
 def cmd_study(args):
     from . import study as st
+    from .schema import InputError
 
     logging.getLogger("distributed").setLevel(logging.WARNING)
     loaded = st.load_study(args.study)
@@ -64,7 +83,7 @@ def cmd_study(args):
         print(f"{loaded.name}: {len(rows)} points, " +
               ", ".join(f"{n} {s}" for s, n in counts.items() if n))
     elif not (out / "results.csv").exists():
-        raise FileNotFoundError(f"{out / 'results.csv'}: nothing to plot; run the study first")
+        raise InputError(f"{out / 'results.csv'}: nothing to plot; run the study first")
     st.plot(out)
     print(f"wrote {out}")
     return EXIT_OK
@@ -99,6 +118,7 @@ def cmd_run(args):
 
     scene = load_case(args.case, _overrides(args.set, args.case))
     out = Path(args.out) if args.out else Path("runs") / scene.name
+    args.folder = out
     sim = Simulation(scene)
     progress = not args.quiet and sys.stderr.isatty()
     summary = sim.run(out=out, progress=progress, resume=args.resume, force=args.force)
@@ -113,32 +133,61 @@ def cmd_run(args):
     return EXIT_OK
 
 
-def main(argv=None):
-    args = _parser().parse_args(argv)
+def _internal_error(args, error) -> int:
+    """Write the traceback to the command's folder (or a temporary file) and say where."""
+    import tempfile
+    import traceback
+
+    text = "".join(traceback.format_exception(error))
+    folder = getattr(args, "folder", None) or getattr(args, "out", None)
+    path = None
+    if folder is not None and Path(folder).is_dir():
+        path = Path(folder) / "error.log"
+    try:
+        if path is None:
+            fd, name = tempfile.mkstemp(prefix="vortexblob-error-", suffix=".log")
+            os.close(fd)
+            path = Path(name)
+        path.write_text(text)
+        where = f"traceback in {path}"
+    except OSError:
+        where = "the traceback could not be written"
+    print(f"internal error: {type(error).__name__}: {error}; {where}", file=sys.stderr)
+    return EXIT_INTERNAL
+
+
+COMMANDS = {"run": cmd_run, "study": cmd_study, "bench": cmd_bench, "plot": cmd_plot,
+            "paper1d": cmd_paper1d}
+
+
+def main(argv=None) -> int:
+    """Run the command line `argv` (default sys.argv[1:]) and return its exit code."""
+    try:
+        args = _parser().parse_args(argv)
+    except SystemExit as stop:  # argparse: --help (0) or a usage error (2)
+        return int(stop.code or 0)
     logging.basicConfig(level=logging.WARNING if getattr(args, "quiet", False) else logging.INFO,
                         format="%(levelname)s: %(message)s")
-    from .scene import SceneError
-    from .simulation import NumericalFailure
+    from .guards import NumericalFailure
+    from .schema import InputError
 
     previous = signal.signal(signal.SIGTERM, _interrupt)
     try:
-        return {"run": cmd_run, "study": cmd_study, "bench": cmd_bench,
-                "paper1d": cmd_paper1d}[args.command](args)
-    except SceneError as error:
-        print(f"error: {error}", file=sys.stderr)
-        return EXIT_INPUT
-    except (FileExistsError, FileNotFoundError, ValueError) as error:
+        return COMMANDS[args.command](args)
+    except InputError as error:
         print(f"error: {error}", file=sys.stderr)
         return EXIT_INPUT
     except NumericalFailure as error:
         print(f"numerical failure: {error}", file=sys.stderr)
         return EXIT_NUMERICAL
-    except ArithmeticError as error:  # overflow or division by zero at absurd settings
+    except (OverflowError, FloatingPointError) as error:  # settings beyond double precision
         print(f"numerical failure: {type(error).__name__}: {error}; the settings are beyond "
               "what double precision can represent", file=sys.stderr)
         return EXIT_NUMERICAL
     except KeyboardInterrupt:
         print("interrupted: checkpoint saved", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except Exception as error:
+        return _internal_error(args, error)
     finally:
         signal.signal(signal.SIGTERM, previous)

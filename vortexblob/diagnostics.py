@@ -91,3 +91,30 @@ def relative_errors(approx, exact) -> dict:
         "l2": float(np.sqrt((diff ** 2).sum() / (exact ** 2).sum())),
         "linf": float(np.abs(diff).max() / np.abs(exact).max()),
     }
+
+
+def full_invariant_report(initial: dict, final: dict, scales: dict, viscosity: float,
+                          freestream, elapsed: float) -> dict:
+    """`invariant_report` against the exact values after `elapsed`, with the angular
+    impulse's growth and its error against the exact growth 4 nu Gamma t (+ free stream)."""
+    expected = expected_invariants(initial, viscosity, freestream, elapsed)
+    report = invariant_report(initial, final, expected, scales)
+    a = report["angular_impulse"]
+    a["growth"] = a["final"] - a["initial"]
+    a["expected_growth"] = a["expected"] - a["initial"]
+    if a["expected_growth"] != 0.0:
+        a["growth_relative_error"] = abs(a["growth"] / a["expected_growth"] - 1.0)
+    return report
+
+
+def errors_against(solution, blobs, time, vorticity) -> dict:
+    """Relative L2 / Linf errors of the blob field `vorticity(points)` on the probe grid,
+    and the particle L2 error of Omega_i / dV_i, against `solution` at `time` (None
+    everywhere where there is no solution)."""
+    if solution is None:
+        return {"l2": None, "linf": None, "particle_l2": None}
+    grid = probe_grid(solution.center(time), solution.core_radius(time))
+    out = relative_errors(vorticity(grid), solution.vorticity(grid, time))
+    particle = relative_errors(blobs.vorticity, solution.vorticity(blobs.positions, time))
+    out["particle_l2"] = particle["l2"]
+    return out

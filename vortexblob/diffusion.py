@@ -1,68 +1,31 @@
 """Viscous diffusion schemes, d omega / dt = nu lap omega (Eq. 37 in 2D), one class each.
 
-A scheme turns the blob state into rates (dOmega/dt, d(sigma^2)/dt), either of which
-may be None, and states its stability limit on the diffusion number nu dt / h^2.
+A scheme is built from the viscosity, the `[discretization]` table and the
+`[diffusion]` table, and speaks one protocol:
+
+- `rates(positions, circulation, core_radius, area)`: (dOmega/dt, d(sigma^2)/dt),
+  either of which may be None;
+- `after_step(positions, dt)`: the positions after a step (the random walk moves them);
+- `limit(integrator)`: the largest stable diffusion number nu dt / h^2 (inf: none);
+- `refusal(blobs, duration)`: why the scheme cannot run on these blobs, or None;
+- `state()` / `restore(state)`: what a checkpoint must keep (JSON-able).
 """
 
 from __future__ import annotations
 
-import functools
 import math
 
 import numpy as np
 
-from . import integrators, kernels, operators
+from . import kernels, operators, stability
 from .registry import Registry
 
 SCHEMES = Registry("diffusion scheme")
 register = SCHEMES.register
 
 
-def lattice_symbol_max(weight, reach, exchange=False, samples=97) -> float:
-    """max over wavenumbers q of |sum_n c(n) cos(q . n)| on the unit square lattice,
-    c(n) = weight(|n|) for |n_x|, |n_y| <= reach; with `exchange`, of
-    |sum_n c(n) (cos(q . n) - 1)|, the form sum_j c_ij (omega_j - omega_i)."""
-    n = np.arange(-reach, reach + 1, dtype=float)
-    nx, ny = np.meshgrid(n, n, indexing="ij")
-    c = weight(np.hypot(nx, ny))
-    q = np.linspace(0.0, math.pi, samples)
-    # sum_nx sum_ny c cos(qx nx) cos(qy ny): two matrix products (c is even in n).
-    cx = np.cos(np.outer(q, n))
-    symbol = cx @ c @ cx.T
-    if exchange:
-        symbol = symbol - c.sum()
-    return float(np.abs(symbol).max())
-
-
-@functools.lru_cache(maxsize=64)
-def sph_symbol_max(overlap: float, kernel_name: str = "gaussian") -> float:
-    """Spectral radius of the `sph` operator (Eq. 26 with rho -> omega, M -> Omega) on
-    the infinite lattice, in units h = 1 with sigma = overlap."""
-    kernel = kernels.get(kernel_name)
-    return lattice_symbol_max(lambda r: kernel.laplacian(r, overlap, dim=2),
-                              int(math.ceil(kernel.radius() * overlap)))
-
-
 #: A scheme whose lattice drift over the run would exceed this fraction is refused.
 CIRCULATION_DRIFT_BOUND = 0.05
-
-
-@functools.lru_cache(maxsize=64)
-def sph_lattice_sum(overlap: float, kernel_name: str = "gaussian") -> float:
-    """sum_n lap w(|n|; sigma = overlap) over the unit lattice: zero for a conserving scheme."""
-    kernel = kernels.get(kernel_name)
-    reach = int(math.ceil(kernel.radius() * overlap))
-    n = np.arange(-reach, reach + 1, dtype=float)
-    nx, ny = np.meshgrid(n, n, indexing="ij")
-    return float(kernel.laplacian(np.hypot(nx, ny), overlap, dim=2).sum())
-
-
-@functools.lru_cache(maxsize=64)
-def pse_symbol_max(overlap: float, order: int) -> float:
-    """Spectral radius of the PSE operator on the infinite lattice (h = 1, eps = sqrt(2) overlap)."""
-    eps = math.sqrt(2.0) * overlap
-    return lattice_symbol_max(lambda r: operators.pse_kernel_values(r * r / eps ** 2, order)
-                              / eps ** 4, int(math.ceil(8.0 * eps)), exchange=True)
 
 
 class Scheme:
@@ -70,9 +33,11 @@ class Scheme:
 
     name = "none"
 
-    def __init__(self, scene):
-        self.scene = scene
-        self.viscosity = scene.viscosity
+    def __init__(self, viscosity, discretization, settings=None):
+        self.viscosity = viscosity
+        self.discretization = discretization
+        self.overlap = float(discretization.overlap)
+        self.spacing = discretization.spacing
 
     def rates(self, positions, circulation, core_radius, area):
         return None, None
@@ -85,9 +50,16 @@ class Scheme:
         """Why the scheme cannot run on these blobs for `duration`, or None."""
         return None
 
-    def diffusion_limit(self, integrator) -> float:
+    def limit(self, integrator) -> float:
         """Largest stable nu dt / h^2 with `integrator`; inf when there is none."""
         return math.inf
+
+    def state(self) -> dict:
+        """What a checkpoint keeps of the scheme beyond the blobs."""
+        return {}
+
+    def restore(self, state: dict):
+        """Take back what `state` returned."""
 
 
 register("none")(Scheme)
@@ -96,10 +68,10 @@ register("none")(Scheme)
 class KernelScheme(Scheme):
     """A scheme that sums a smoothing kernel over cell-list neighbours."""
 
-    def __init__(self, scene):
-        super().__init__(scene)
-        self.kernel = kernels.get(scene.discretization.kernel)
-        self.cutoff = scene.discretization.cutoff
+    def __init__(self, viscosity, discretization, settings=None):
+        super().__init__(viscosity, discretization, settings)
+        self.kernel = kernels.get(discretization.kernel)
+        self.cutoff = discretization.cutoff
 
 
 @register("sph")
@@ -118,19 +90,17 @@ class SPHDiffusion(KernelScheme):
                                       self.kernel, self.cutoff)
         return self.viscosity * area * lap, None
 
-    def diffusion_limit(self, integrator):
-        overlap = self.scene.discretization.overlap
-        return integrator.stability_interval / sph_symbol_max(float(overlap),
-                                                              self.kernel.name)
+    def limit(self, integrator):
+        return integrator.stability_interval / stability.sph_symbol_max(self.overlap,
+                                                                        self.kernel.name)
 
     def refusal(self, blobs, duration):
         """Refuse where the lattice sum of the kernel Laplacian, sum_n h^2 lap w(n h), is
         far from zero: the scheme then makes or destroys circulation at the rate
         nu |sum| / h^2 (the Gaussian aliases below overlap 1: |sum| = 1.15 at overlap 0.5,
         2.4e-3 at 0.75, 4e-7 at 1)."""
-        overlap = float(self.scene.discretization.overlap)
-        h = self.scene.discretization.spacing
-        rate = self.viscosity * abs(sph_lattice_sum(overlap, self.kernel.name)) / h ** 2
+        overlap, h = self.overlap, self.spacing
+        rate = self.viscosity * abs(stability.sph_lattice_sum(overlap, self.kernel.name)) / h ** 2
         if rate * duration > CIRCULATION_DRIFT_BOUND:
             return (f"scheme 'sph' at overlap {overlap:g} does not conserve circulation on the "
                     f"lattice: it drifts at nu |sum_n h^2 lap w| / h^2 = {rate:.3g} per unit "
@@ -147,18 +117,17 @@ class ParticleStrengthExchange(Scheme):
 
     order = 2
 
-    def __init__(self, scene):
-        super().__init__(scene)
-        self.cutoff = scene.discretization.cutoff
+    def __init__(self, viscosity, discretization, settings=None):
+        super().__init__(viscosity, discretization, settings)
+        self.cutoff = discretization.cutoff
 
     def rates(self, positions, circulation, core_radius, area):
         lap = operators.pse_laplacian(positions, circulation / area, area, core_radius,
                                       self.order, self.cutoff)
         return self.viscosity * area * lap, None
 
-    def diffusion_limit(self, integrator):
-        return integrator.stability_interval / pse_symbol_max(
-            float(self.scene.discretization.overlap), self.order)
+    def limit(self, integrator):
+        return integrator.stability_interval / stability.pse_symbol_max(self.overlap, self.order)
 
 
 @register("pse")
@@ -199,12 +168,9 @@ class SPHField(KernelScheme):
                                       self.kernel, cutoff=self.cutoff)
         return self.viscosity * area * lap, None
 
-    def diffusion_limit(self, integrator):
-        overlap = float(self.scene.discretization.overlap)
-        kernel = self.kernel
-        radius = lattice_symbol_max(lambda r: kernel.laplacian(r, overlap, dim=2),
-                                    int(math.ceil(kernel.radius() * overlap)), exchange=True)
-        return integrator.stability_interval / radius
+    def limit(self, integrator):
+        return integrator.stability_interval / stability.sph_symbol_max(
+            self.overlap, self.kernel.name, exchange=True)
 
     def growth_rate(self, blobs):
         """Largest real part of the eigenvalues of omega -> lap omega on the blob set."""
@@ -228,7 +194,7 @@ class SPHField(KernelScheme):
         rate = self.growth_rate(blobs)
         growth = self.viscosity * rate * duration
         if growth > math.log(FIELD_GROWTH_LIMIT):
-            h = self.scene.discretization.spacing
+            h = self.spacing
             return (f"scheme 'sph_field' is unstable on this blob set: at the edge of the cloud "
                     f"its operator grows modes at nu lambda = {self.viscosity * rate:.3g} per "
                     f"unit time (lambda h^2 = {rate * h * h:.3g}), a factor "
@@ -250,8 +216,8 @@ class MPSDiffusion(Scheme):
 
     name = "mps"
 
-    def __init__(self, scene):
-        super().__init__(scene)
+    def __init__(self, viscosity, discretization, settings=None):
+        super().__init__(viscosity, discretization, settings)
         self.kernel = kernels.get("mps")
 
     def rates(self, positions, circulation, core_radius, area):
@@ -259,46 +225,29 @@ class MPSDiffusion(Scheme):
                                       self.kernel)
         return self.viscosity * area * lap, None
 
-    def diffusion_limit(self, integrator):
+    def limit(self, integrator):
         """The smaller of the infinite-lattice limit and the one measured on a 32 x 32
-        patch: at a cloud's edge n_i and lambda_i shrink and the coefficients grow, so
-        (unlike sph and pse) a finite cloud is less stable than the infinite lattice
-        (0.75 against 0.95 at overlap 1 with rk2)."""
-        return min(self.lattice_limit(integrator),
-                   _measured_patch_limit(self.name, float(self.scene.discretization.overlap),
-                                         integrator.__name__))
+        patch (tabulated by scripts/mps_patch_limits.py): at a cloud's edge n_i and
+        lambda_i shrink and the coefficients grow, so (unlike sph and pse) a finite cloud
+        is less stable than the infinite lattice (0.75 against 0.95 at overlap 1 with rk2)."""
+        lattice = self.lattice_limit(integrator)
+        ratio = stability.patch_ratio(self.overlap, integrator.__name__,
+                                      lambda o: self._lattice_limit(o, integrator))
+        return min(lattice, ratio * lattice)
 
     def lattice_limit(self, integrator):
-        radius = MPS_RADIUS * float(self.scene.discretization.overlap)
-        kernel = self.kernel
+        return self._lattice_limit(self.overlap, integrator)
 
-        def weight(r):
-            out = np.zeros_like(r)
-            out[r > 0] = kernel.w(r[r > 0], radius, dim=2)
-            return out
+    def refusal(self, blobs, duration):
+        if MPS_RADIUS * self.overlap <= 1.0:
+            return (f"scheme 'mps' at overlap {self.overlap:g} has influence radius r_e = "
+                    f"{MPS_RADIUS:g} sigma = {MPS_RADIUS * self.overlap:g} h: no lattice neighbour "
+                    f"lies within it; use overlap > {1 / MPS_RADIUS:.3g}")
+        return None
 
-        reach = int(math.ceil(radius))
-        n = np.arange(-reach, reach + 1, dtype=float)
-        nx, ny = np.meshgrid(n, n, indexing="ij")
-        w = weight(np.hypot(nx, ny))
-        n0 = w.sum()
-        lam = (w * (nx ** 2 + ny ** 2)).sum() / n0
-        scale = 2.0 * 2 / (lam * n0)
-        return integrator.stability_interval / lattice_symbol_max(
-            lambda r: scale * weight(r), reach, exchange=True)
-
-
-@functools.lru_cache(maxsize=32)
-def _measured_patch_limit(scheme_name, overlap, integrator_name):
-    from . import scene as sc
-
-    scene = sc.from_dict({"name": "limit", "flow": {"viscosity": 1.0},
-                          "vortices": [{"type": "gaussian", "circulation": 1.0,
-                                        "core_radius": 5.0}],
-                          "discretization": {"spacing": 1.0, "overlap": overlap},
-                          "diffusion": {"scheme": scheme_name},
-                          "time": {"end": 1.0, "dt": 1.0}})
-    return measured_limit(get(scheme_name)(scene), integrators.get(integrator_name))
+    @staticmethod
+    def _lattice_limit(overlap, integrator):
+        return integrator.stability_interval / stability.mps_symbol_max(MPS_RADIUS * overlap)
 
 
 @register("random_walk")
@@ -309,13 +258,19 @@ class RandomWalk(Scheme):
 
     name = "random_walk"
 
-    def __init__(self, scene):
-        super().__init__(scene)
-        self.rng = np.random.default_rng(scene.diffusion.seed)
+    def __init__(self, viscosity, discretization, settings=None):
+        super().__init__(viscosity, discretization, settings)
+        self.rng = np.random.default_rng(0 if settings is None else settings.seed)
 
     def after_step(self, positions, dt):
         step = self.rng.standard_normal(positions.shape)
         return positions + math.sqrt(2.0 * self.viscosity * dt) * step
+
+    def state(self):
+        return {"rng": self.rng.bit_generator.state}
+
+    def restore(self, state):
+        self.rng.bit_generator.state = state["rng"]
 
 
 @register("core_spreading")
@@ -339,39 +294,6 @@ def get(name):
     return SCHEMES.get(name)
 
 
-def growth_on_lattice(scheme, number, integrator, n=32, steps=300, seed=0):
-    """max|Omega| after `steps` pure-diffusion steps at diffusion number nu dt / h^2 on an
-    n x n patch of the unit lattice (h = 1, nu = 1) from random circulations in [-1, 1]."""
-    i, j = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
-    positions = np.column_stack((i.ravel(), j.ravel())).astype(float)
-    sigma = np.full(n * n, scheme.scene.discretization.overlap)
-    area = np.ones(n * n)
-    state = (np.random.default_rng(seed).uniform(-1.0, 1.0, n * n),)
-
-    def rate(s, t):
-        return (scheme.rates(positions, s[0], sigma, area)[0],)
-
-    for _ in range(steps):
-        state = integrator(rate, state, 0.0, number)
-        if not np.isfinite(state[0]).all() or np.abs(state[0]).max() > 1e6:
-            return math.inf
-    return float(np.abs(state[0]).max())
-
-
-def measured_limit(scheme, integrator, tolerance=0.01, **lattice):
-    """The diffusion number at which runs on a lattice patch start to grow, by bisection
-    between stable and unstable runs (relative `tolerance`).
-
-    A run is unstable when max|Omega| ends above twice its start: without a maximum
-    principle a stable run may overshoot a little, an unstable mode grows geometrically.
-    """
-    lo, hi = 0.05, 0.1
-    while growth_on_lattice(scheme, hi, integrator, **lattice) <= 2.0:
-        lo, hi = hi, 2.0 * hi
-    while hi - lo > tolerance * lo:
-        mid = 0.5 * (lo + hi)
-        if growth_on_lattice(scheme, mid, integrator, **lattice) <= 2.0:
-            lo = mid
-        else:
-            hi = mid
-    return 0.5 * (lo + hi)
+def build(scene):
+    """The scheme `scene` names (none when the flow is inviscid)."""
+    return get(scene.scheme)(scene.viscosity, scene.discretization, scene.diffusion)

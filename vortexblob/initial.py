@@ -25,8 +25,9 @@ from typing import ClassVar
 
 import numpy as np
 
+from .blobs import Blobs
 from .registry import Registry
-from .scene import SceneError, build, key, positive
+from .schema import SceneError, build, key, positive
 
 log = logging.getLogger(__name__)
 
@@ -39,28 +40,6 @@ log = logging.getLogger(__name__)
 DECONVOLVE_MIN = 3.0
 
 ELEMENTS = Registry("vortex type")
-
-
-@dataclass
-class Blobs:
-    """The particle state: positions (N, 2), circulation Omega (N,), core sigma (N,), area dV (N,)."""
-
-    positions: np.ndarray
-    circulation: np.ndarray
-    core_radius: np.ndarray
-    area: np.ndarray
-
-    def __len__(self) -> int:
-        return self.circulation.size
-
-    def copy(self) -> "Blobs":
-        return Blobs(self.positions.copy(), self.circulation.copy(),
-                     self.core_radius.copy(), self.area.copy())
-
-    @property
-    def vorticity(self) -> np.ndarray:
-        """The particle values Omega_i / dV_i."""
-        return self.circulation / self.area
 
 
 def gaussian_vorticity(points, circulation, center, core2):
@@ -315,27 +294,57 @@ def build_element(entry, source: str, where: str):
     return build(ELEMENTS[kind], table, source, where)
 
 
-def lattice(scene) -> np.ndarray:
-    """(N, 2) lattice points x = h (i, j) where some element matters (see module doc)."""
-    h = scene.discretization.spacing
-    elements = [v for v in scene.vortices if v.on_lattice() or scene.viscosity > 0]
+#: A lattice of more points than this is refused as a mistake of input.
+MAX_LATTICE_POINTS = 50_000_000
+
+
+def _lattice_elements(scene):
+    """The elements laid on the lattice: every Gaussian one, and points when viscous."""
     if not any(v.on_lattice() for v in scene.vortices) and scene.viscosity == 0:
-        return np.zeros((0, 2))
+        return []
+    return [v for v in scene.vortices if v.on_lattice() or scene.viscosity > 0]
+
+
+def _lattice_level(scene) -> float:
     peak = max(v.peak(scene, scene.time.start) for v in scene.vortices)
     if not peak > 0:
         raise SceneError(scene.source, "vortices[0]", "circulation",
                          "every vortex has zero strength: there is nothing to simulate")
     # A threshold of 0 keeps everything above double precision's reach.
-    level = max(scene.discretization.threshold, 1e-17) * peak
+    return max(scene.discretization.threshold, 1e-17) * peak
+
+
+def _lattice_box(scene, elements, level):
+    """(lo, hi) corners of the box that holds every element above `level`, checked to
+    hold at most MAX_LATTICE_POINTS lattice points."""
+    h = scene.discretization.spacing
     boxes = [(v.center, v.extent(scene, level)) for v in elements]
     lo = np.min([np.asarray(c) - r for c, r in boxes], axis=0)
     hi = np.max([np.asarray(c) + r for c, r in boxes], axis=0)
     with np.errstate(over="ignore", invalid="ignore"):
         span = (np.floor(hi / h) - np.floor(lo / h) + 1.0).prod()
-    if not span <= 50_000_000:
+    if not span <= MAX_LATTICE_POINTS:
         raise SceneError(scene.source, "discretization", "spacing",
                          f"the lattice would need {span:.3g} points; use a larger spacing, a "
                          "larger threshold or smaller cores")
+    return lo, hi
+
+
+def check_lattice(scene):
+    """Refuse, at load time, a scene with no strength or too large a lattice."""
+    elements = _lattice_elements(scene)
+    if elements:
+        _lattice_box(scene, elements, _lattice_level(scene))
+
+
+def lattice(scene) -> np.ndarray:
+    """(N, 2) lattice points x = h (i, j) where some element matters (see module doc)."""
+    h = scene.discretization.spacing
+    elements = _lattice_elements(scene)
+    if not elements:
+        return np.zeros((0, 2))
+    level = _lattice_level(scene)
+    lo, hi = _lattice_box(scene, elements, level)
     ilo = np.floor(lo / h).astype(int)
     ihi = np.ceil(hi / h).astype(int)
     ii, jj = np.meshgrid(np.arange(ilo[0], ihi[0] + 1), np.arange(ilo[1], ihi[1] + 1),

@@ -90,3 +90,19 @@ def write_checkpoint(path, **arrays):
 def read_checkpoint(path) -> dict:
     with np.load(path, allow_pickle=False) as data:
         return {k: data[k] for k in data.files}
+
+
+def read_pvd(path) -> list:
+    """The (time, relative file name) entries of a .pvd collection."""
+    import xml.etree.ElementTree as ET
+
+    root = ET.parse(path).getroot()
+    return [(float(d.get("timestep")), d.get("file")) for d in root.iter("DataSet")]
+
+
+def read_vtu(path):
+    """(positions (N, 2), point data) of a VTU snapshot written by `write_vtu`."""
+    import meshio
+
+    mesh = meshio.read(path)
+    return np.ascontiguousarray(mesh.points[:, :2], dtype=float), dict(mesh.point_data)

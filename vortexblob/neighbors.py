@@ -1,9 +1,15 @@
-"""Cell lists: every source within a radius of a target in O(neighbours).
+"""Cell lists, and the one neighbour traversal every pair sum uses.
 
 Sources are binned into square cells of side `cell_size`; the sources of a cell are
 contiguous in `order`, from `start[c]` to `start[c + 1]`. A target visits the cells
 that can hold a source within the search radius, in a fixed order, so every sum built
 on these lists is independent of the thread count.
+
+`gather(cells, x, y, radius, block, acc, data)` is that visit: for each cell it calls
+`acc = block(acc, order, k0, k1, data)`, where the block sums the sources
+order[k0:k1] into the accumulator tuple `acc` with whatever it needs in `data`. The
+block holds the pair arithmetic, the traversal holds the cells; numba inlines both, so
+the block's loop over a cell stays a plain loop that LLVM vectorises.
 """
 
 from __future__ import annotations
@@ -12,7 +18,7 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 
 class CellList(NamedTuple):
@@ -88,29 +94,64 @@ def cell_range(xt, yt, radius, origin_x, origin_y, cell_size, nx, ny):
     return cx0, cx1, cy0, cy1
 
 
+@njit(inline="always", cache=True)
+def gather(cells, x, y, radius, block, acc, data):
+    """acc after block(acc, order, k0, k1, data) over every cell that can hold a source
+    within `radius` of (x, y), cells in a fixed order (see the module doc)."""
+    order, start, x0, y0, cell_size, nx, ny = cells
+    cx0, cx1, cy0, cy1 = cell_range(x, y, radius, x0, y0, cell_size, nx, ny)
+    for cx in range(cx0, cx1 + 1):
+        for cy in range(cy0, cy1 + 1):
+            c = cx * ny + cy
+            acc = block(acc, order, start[c], start[c + 1], data)
+    return acc
+
+
 def pairs(cells: CellList, xs, ys, xt, yt, radius: float):
     """All (target, source) index pairs closer than `radius`, target-major: for tests."""
-    return _pairs(np.ascontiguousarray(xs, np.float64), np.ascontiguousarray(ys, np.float64),
-                  np.ascontiguousarray(xt, np.float64), np.ascontiguousarray(yt, np.float64),
-                  radius, cells.order, cells.start, cells.origin_x, cells.origin_y,
-                  cells.cell_size, cells.nx, cells.ny)
+    xs, ys, xt, yt = (np.ascontiguousarray(a, np.float64) for a in (xs, ys, xt, yt))
+    counts = np.empty(xt.size, np.int64)
+    _count_pairs(xs, ys, xt, yt, radius, cells, counts)
+    offsets = np.concatenate(([0], np.cumsum(counts)))
+    sources = np.empty(offsets[-1], np.int64)
+    _fill_pairs(xs, ys, xt, yt, radius, cells, offsets, sources)
+    return np.repeat(np.arange(xt.size, dtype=np.int64), counts), sources
 
 
-@njit(cache=True)
-def _pairs(xs, ys, xt, yt, radius, order, start, x0, y0, cell_size, nx, ny):
-    out_t = []
-    out_s = []
-    r2max = radius * radius
-    for i in range(xt.size):
-        cx0, cx1, cy0, cy1 = cell_range(xt[i], yt[i], radius, x0, y0, cell_size, nx, ny)
-        for cx in range(cx0, cx1 + 1):
-            for cy in range(cy0, cy1 + 1):
-                c = cx * ny + cy
-                for k in range(start[c], start[c + 1]):
-                    j = order[k]
-                    dx = xt[i] - xs[j]
-                    dy = yt[i] - ys[j]
-                    if dx * dx + dy * dy < r2max:
-                        out_t.append(i)
-                        out_s.append(j)
-    return np.array(out_t, dtype=np.int64), np.array(out_s, dtype=np.int64)
+@njit(inline="always", cache=True)
+def _count_block(count, order, k0, k1, data):
+    xs, ys, x, y, r2max = data
+    for k in range(k0, k1):
+        j = order[k]
+        dx = x - xs[j]
+        dy = y - ys[j]
+        if dx * dx + dy * dy < r2max:
+            count += 1
+    return count
+
+
+@njit(inline="always", cache=True)
+def _fill_block(at, order, k0, k1, data):
+    xs, ys, x, y, r2max, sources = data
+    for k in range(k0, k1):
+        j = order[k]
+        dx = x - xs[j]
+        dy = y - ys[j]
+        if dx * dx + dy * dy < r2max:
+            sources[at] = j
+            at += 1
+    return at
+
+
+@njit(parallel=True, cache=True)
+def _count_pairs(xs, ys, xt, yt, radius, cells, counts):
+    for i in prange(xt.size):
+        counts[i] = gather(cells, xt[i], yt[i], radius, _count_block, 0,
+                           (xs, ys, xt[i], yt[i], radius * radius))
+
+
+@njit(parallel=True, cache=True)
+def _fill_pairs(xs, ys, xt, yt, radius, cells, offsets, sources):
+    for i in prange(xt.size):
+        gather(cells, xt[i], yt[i], radius, _fill_block, offsets[i],
+               (xs, ys, xt[i], yt[i], radius * radius, sources))

@@ -31,9 +31,35 @@ def pair_length(length_i, length_j, mode):
     return 0.5 * (length_i + length_j)
 
 
+@njit(inline="always", cache=True)
+def _particle_block(acc, order, k0, k1, data):
+    x, y, phi, mass, length, kernel, dim, ratio, scale, mode, reach, i = data
+    rho, dx_sum, dy_sum, gx, gy, a = acc
+    for k in range(k0, k1):
+        j = order[k]
+        ell = pair_length(length[i], length[j], mode)
+        dx = x[i] - x[j]
+        dy = y[i] - y[j]
+        r = np.sqrt(dx * dx + dy * dy)
+        if r >= reach * ell:
+            continue
+        w, dw, d2w, lap = evaluate(kernel, r, ell, dim, ratio, scale)
+        rho += w * mass[j]
+        if j == i or r == 0.0:
+            continue
+        ex = dx / r
+        ey = dy / r
+        dphi = phi[i] - phi[j]
+        dx_sum += dw * ex * mass[j]
+        dy_sum += dw * ey * mass[j]
+        gx += dw * ex * dphi * mass[j]
+        gy += dw * ey * dphi * mass[j]
+        a += lap * dphi * mass[j]
+    return rho, dx_sum, dy_sum, gx, gy, a
+
+
 @njit(parallel=True, cache=True)
-def particle_sums(x, y, phi, mass, length, kernel, dim, ratio, scale, mode, reach, order,
-                  start, x0, y0, cell_size, nx, ny, out):
+def particle_sums(x, y, phi, mass, length, kernel, dim, ratio, scale, mode, reach, cells, out):
     """Per-particle moments of the SPH operators, written to out[:, i]:
 
     0: rho_i = sum_j w_ij M_j                                 (Eq. 10, j = i included)
@@ -43,53 +69,38 @@ def particle_sums(x, y, phi, mass, length, kernel, dim, ratio, scale, mode, reac
 
     e_ij = (x_i - x_j) / r_ij; `reach` is the kernel support in units of length.
     """
-    n = x.size
     lmax = 0.0
-    for j in range(n):
+    for j in range(x.size):
         lmax = max(lmax, length[j])
     search = reach * lmax
-    for i in prange(n):
-        rho = 0.0
-        dx_sum = 0.0
-        dy_sum = 0.0
-        gx = 0.0
-        gy = 0.0
-        a = 0.0
-        cx0, cx1, cy0, cy1 = neighbors.cell_range(x[i], y[i], search, x0, y0, cell_size, nx, ny)
-        for cx in range(cx0, cx1 + 1):
-            for cy in range(cy0, cy1 + 1):
-                c = cx * ny + cy
-                for k in range(start[c], start[c + 1]):
-                    j = order[k]
-                    ell = pair_length(length[i], length[j], mode)
-                    dx = x[i] - x[j]
-                    dy = y[i] - y[j]
-                    r = np.sqrt(dx * dx + dy * dy)
-                    if r >= reach * ell:
-                        continue
-                    w, dw, d2w, lap = evaluate(kernel, r, ell, dim, ratio, scale)
-                    rho += w * mass[j]
-                    if j == i or r == 0.0:
-                        continue
-                    ex = dx / r
-                    ey = dy / r
-                    dphi = phi[i] - phi[j]
-                    dx_sum += dw * ex * mass[j]
-                    dy_sum += dw * ey * mass[j]
-                    gx += dw * ex * dphi * mass[j]
-                    gy += dw * ey * dphi * mass[j]
-                    a += lap * dphi * mass[j]
-        out[0, i] = rho
-        out[1, i] = dx_sum
-        out[2, i] = dy_sum
-        out[3, i] = gx
-        out[4, i] = gy
-        out[5, i] = a
+    for i in prange(x.size):
+        sums = neighbors.gather(cells, x[i], y[i], search, _particle_block,
+                                (0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+                                (x, y, phi, mass, length, kernel, dim, ratio, scale, mode,
+                                 reach, i))
+        for m in range(6):
+            out[m, i] = sums[m]
+
+
+@njit(inline="always", cache=True)
+def _field_block(acc, order, k0, k1, data):
+    xs, ys, strength, length, kernel, dim, ratio, scale, reach, x, y = data
+    value, lap_sum = acc
+    for k in range(k0, k1):
+        j = order[k]
+        dx = x - xs[j]
+        dy = y - ys[j]
+        r = np.sqrt(dx * dx + dy * dy)
+        if r >= reach * length[j]:
+            continue
+        w, dw, d2w, lap = evaluate(kernel, r, length[j], dim, ratio, scale)
+        value += w * strength[j]
+        lap_sum += lap * strength[j]
+    return value, lap_sum
 
 
 @njit(parallel=True, cache=True)
-def field_sums(xt, yt, xs, ys, strength, length, kernel, dim, ratio, scale, reach, order,
-               start, x0, y0, cell_size, nx, ny, out):
+def field_sums(xt, yt, xs, ys, strength, length, kernel, dim, ratio, scale, reach, cells, out):
     """Blob field and its Laplacian at targets: out[0, i] = sum_j w(|x_i - x_j|; l_j) S_j
     (Eq. 44) and out[1, i] = sum_j [w'' + (d-1) w'/r](r_ij; l_j) S_j (trace of Eq. 26,
     the term j at r = 0 included)."""
@@ -98,29 +109,37 @@ def field_sums(xt, yt, xs, ys, strength, length, kernel, dim, ratio, scale, reac
         lmax = max(lmax, length[j])
     search = reach * lmax
     for i in prange(xt.size):
-        value = 0.0
-        lap_sum = 0.0
-        cx0, cx1, cy0, cy1 = neighbors.cell_range(xt[i], yt[i], search, x0, y0, cell_size, nx, ny)
-        for cx in range(cx0, cx1 + 1):
-            for cy in range(cy0, cy1 + 1):
-                c = cx * ny + cy
-                for k in range(start[c], start[c + 1]):
-                    j = order[k]
-                    dx = xt[i] - xs[j]
-                    dy = yt[i] - ys[j]
-                    r = np.sqrt(dx * dx + dy * dy)
-                    if r >= reach * length[j]:
-                        continue
-                    w, dw, d2w, lap = evaluate(kernel, r, length[j], dim, ratio, scale)
-                    value += w * strength[j]
-                    lap_sum += lap * strength[j]
-        out[0, i] = value
-        out[1, i] = lap_sum
+        out[0, i], out[1, i] = neighbors.gather(
+            cells, xt[i], yt[i], search, _field_block, (0.0, 0.0),
+            (xs, ys, strength, length, kernel, dim, ratio, scale, reach, xt[i], yt[i]))
+
+
+@njit(inline="always", cache=True)
+def _mps_block(acc, order, k0, k1, data):
+    x, y, phi, length, kernel, dim, ratio, scale, mode, i = data
+    n, r2w, lap, gx, gy = acc
+    for k in range(k0, k1):
+        j = order[k]
+        if j == i:
+            continue
+        dx = x[j] - x[i]
+        dy = y[j] - y[i]
+        r2 = dx * dx + dy * dy
+        w = evaluate(kernel, np.sqrt(r2), pair_length(length[i], length[j], mode),
+                     dim, ratio, scale)[0]
+        if w == 0.0:
+            continue
+        dphi = phi[j] - phi[i]
+        n += w
+        r2w += r2 * w
+        lap += dphi * w
+        gx += dphi * dx / r2 * w
+        gy += dphi * dy / r2 * w
+    return n, r2w, lap, gx, gy
 
 
 @njit(parallel=True, cache=True)
-def mps_sums(x, y, phi, length, kernel, dim, ratio, scale, mode, order, start, x0, y0,
-             cell_size, nx, ny, out):
+def mps_sums(x, y, phi, length, kernel, dim, ratio, scale, mode, cells, out):
     """Per-particle sums of the MPS operators (Eqs. 70-71), j != i, written to out[:, i]:
     0: n_i = sum w_ij; 1: sum r_ij^2 w_ij; 2: sum (phi_j - phi_i) w_ij;
     3, 4: sum (phi_j - phi_i) (x_j - x_i) / r_ij^2 w_ij."""
@@ -128,37 +147,10 @@ def mps_sums(x, y, phi, length, kernel, dim, ratio, scale, mode, order, start, x
     for j in range(x.size):
         lmax = max(lmax, length[j])
     for i in prange(x.size):
-        n = 0.0
-        r2w = 0.0
-        lap = 0.0
-        gx = 0.0
-        gy = 0.0
-        cx0, cx1, cy0, cy1 = neighbors.cell_range(x[i], y[i], lmax, x0, y0, cell_size, nx, ny)
-        for cx in range(cx0, cx1 + 1):
-            for cy in range(cy0, cy1 + 1):
-                c = cx * ny + cy
-                for k in range(start[c], start[c + 1]):
-                    j = order[k]
-                    if j == i:
-                        continue
-                    dx = x[j] - x[i]
-                    dy = y[j] - y[i]
-                    r2 = dx * dx + dy * dy
-                    w = evaluate(kernel, np.sqrt(r2), pair_length(length[i], length[j], mode),
-                                 dim, ratio, scale)[0]
-                    if w == 0.0:
-                        continue
-                    dphi = phi[j] - phi[i]
-                    n += w
-                    r2w += r2 * w
-                    lap += dphi * w
-                    gx += dphi * dx / r2 * w
-                    gy += dphi * dy / r2 * w
-        out[0, i] = n
-        out[1, i] = r2w
-        out[2, i] = lap
-        out[3, i] = gx
-        out[4, i] = gy
+        sums = neighbors.gather(cells, x[i], y[i], lmax, _mps_block, (0.0, 0.0, 0.0, 0.0, 0.0),
+                                (x, y, phi, length, kernel, dim, ratio, scale, mode, i))
+        for m in range(5):
+            out[m, i] = sums[m]
 
 
 def _mps_moments(x, phi, length, kernel, pair_length):
@@ -174,8 +166,7 @@ def _mps_moments(x, phi, length, kernel, pair_length):
     cells = neighbors.build(px, py, float(length.max()))
     out = np.empty((5, n))
     mps_sums(px, py, phi, length, kernel.kernel_id, dim, *kernel.params(dim),
-             PAIR_LENGTHS[pair_length], cells.order, cells.start, cells.origin_x,
-             cells.origin_y, cells.cell_size, cells.nx, cells.ny, out)
+             PAIR_LENGTHS[pair_length], cells, out)
     return out, dim
 
 
@@ -219,9 +210,24 @@ def pse_kernel(q2, order):
     return e
 
 
+@njit(inline="always", cache=True)
+def _exchange_block(total, order, k0, k1, data):
+    x, y, omega, volume, sigma, order_pse, reach, i = data
+    for k in range(k0, k1):
+        j = order[k]
+        eps = np.sqrt(2.0) * 0.5 * (sigma[i] + sigma[j])
+        dx = x[i] - x[j]
+        dy = y[i] - y[j]
+        q2 = (dx * dx + dy * dy) / (eps * eps)
+        if j == i or q2 >= reach * reach:
+            continue
+        total += ((omega[j] - omega[i]) * volume[j] * pse_kernel(q2, order_pse)
+                  / (eps * eps * eps * eps))
+    return total
+
+
 @njit(parallel=True, cache=True)
-def exchange_sums(x, y, omega, volume, sigma, order, reach, order_cells, start, x0, y0,
-                  cell_size, nx, ny, out):
+def exchange_sums(x, y, omega, volume, sigma, order, reach, cells, out):
     """out_i = sum_j (omega_j - omega_i) V_j eta_eps(x_i - x_j) / eps^2 with
     eta_eps(x) = eta(x / eps) / eps^2: the PSE Laplacian (Degond & Mas-Gallic 1989),
     eps_ij = sqrt(2) (sigma_i + sigma_j) / 2 (symmetric, so V_i out_i sums to zero over
@@ -231,22 +237,8 @@ def exchange_sums(x, y, omega, volume, sigma, order, reach, order_cells, start, 
         smax = max(smax, sigma[j])
     search = reach * np.sqrt(2.0) * smax
     for i in prange(x.size):
-        total = 0.0
-        cx0, cx1, cy0, cy1 = neighbors.cell_range(x[i], y[i], search, x0, y0, cell_size, nx, ny)
-        for cx in range(cx0, cx1 + 1):
-            for cy in range(cy0, cy1 + 1):
-                c = cx * ny + cy
-                for k in range(start[c], start[c + 1]):
-                    j = order_cells[k]
-                    eps = np.sqrt(2.0) * 0.5 * (sigma[i] + sigma[j])
-                    dx = x[i] - x[j]
-                    dy = y[i] - y[j]
-                    q2 = (dx * dx + dy * dy) / (eps * eps)
-                    if j == i or q2 >= reach * reach:
-                        continue
-                    total += ((omega[j] - omega[i]) * volume[j] * pse_kernel(q2, order)
-                              / (eps * eps * eps * eps))
-        out[i] = total
+        out[i] = neighbors.gather(cells, x[i], y[i], search, _exchange_block, 0.0,
+                                  (x, y, omega, volume, sigma, order, reach, i))
 
 
 def pse_kernel_values(q2, order):
@@ -267,8 +259,7 @@ def pse_laplacian(positions, omega, volume, sigma, order=2, cutoff=DEFAULT_CUTOF
     cells = neighbors.build(xs, ys, reach * np.sqrt(2.0) * float(sigma.max()))
     out = np.empty(n)
     exchange_sums(xs, ys, _per_particle(omega, n, "omega"), _per_particle(volume, n, "volume"),
-                  sigma, int(order), reach, cells.order, cells.start, cells.origin_x,
-                  cells.origin_y, cells.cell_size, cells.nx, cells.ny, out)
+                  sigma, int(order), reach, cells, out)
     return out
 
 
@@ -306,8 +297,7 @@ def _moments(x, phi, mass, length, kernel, pair_length, cutoff):
     cells = neighbors.build(px, py, reach * float(length.max()))
     out = np.empty((6, n))
     particle_sums(px, py, phi, mass, length, kernel.kernel_id, dim, *kernel.params(dim),
-                  PAIR_LENGTHS[pair_length], reach, cells.order, cells.start,
-                  cells.origin_x, cells.origin_y, cells.cell_size, cells.nx, cells.ny, out)
+                  PAIR_LENGTHS[pair_length], reach, cells, out)
     return out, dim
 
 
@@ -387,6 +377,5 @@ def blob_field(targets, positions, strength, length, kernel=None, cutoff=DEFAULT
     reach = kernel.radius(cutoff)
     cells = neighbors.build(xs, ys, reach * float(length.max()))
     field_sums(xt, yt, xs, ys, strength, length, kernel.kernel_id, dim, *kernel.params(dim),
-               reach, cells.order, cells.start, cells.origin_x, cells.origin_y,
-               cells.cell_size, cells.nx, cells.ny, out)
+               reach, cells, out)
     return out[0], out[1]

@@ -1,7 +1,10 @@
-"""Figures of a run. Only the orchestration imports this module, never a kernel."""
+"""Figures of a run, drawn from its stored files alone (`vortexblob plot RUN_DIR`).
+
+Only the orchestration imports this module, never a kernel."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -23,43 +26,92 @@ def _save(fig, path: Path):
         fig.savefig(tmp, dpi=110, format="png")
 
 
-def run_figures(sim, rows, out: Path):
-    """vorticity.png, history.png and, for axisymmetric scenes, profile.png."""
+class StoredRun:
+    """A run folder read back from its files alone: the effective scene (run.json), the
+    diagnostics rows, the first and the last particle snapshot (particles.pvd), and
+    the reference point, initial invariants and scales computed from the first."""
+
+    def __init__(self, out: Path):
+        from . import analytic, diagnostics, io, theories
+        from .scene import from_dict
+
+        out = Path(out)
+        info = json.loads((out / "run.json").read_text())
+        self.scene = from_dict(info["scene"], info.get("source", str(out / "run.json")))
+        self.rows = io.read_csv(out / "diagnostics.csv")
+        entries = io.read_pvd(out / "particles.pvd")
+        if not entries or not self.rows:
+            raise FileNotFoundError(f"{out}: no snapshot written yet")
+        first, self.blobs = (self._blobs(out / name) for _, name in (entries[0], entries[-1]))
+        self.time = entries[-1][0]
+        self.origin = diagnostics.reference_point(first)
+        self.initial_invariants = diagnostics.invariants(first, self.origin)
+        self.scales = diagnostics.invariant_scales(first, self.origin)
+        self.solution = analytic.solution(self.scene)
+        self.theory = theories.theory(self.scene)
+
+    def _blobs(self, path):
+        from . import io
+        from .blobs import Blobs
+
+        positions, data = io.read_vtu(path)
+        n = positions.shape[0]
+        area = data.get("area", np.full(n, self.scene.discretization.spacing ** 2))
+        return Blobs(positions, data["circulation"], data["core_radius"], area)
+
+    def vorticity(self, points):
+        from .operators import blob_field
+
+        b = self.blobs
+        return blob_field(np.asarray(points, float), b.positions, b.circulation, b.core_radius,
+                          cutoff=self.scene.discretization.cutoff)[0]
+
+
+def run_figures(out: Path):
+    """vorticity.png, history.png and, for axisymmetric scenes, profile.png, and for scenes
+    with a theory trajectories.png, drawn from the files of the run folder `out` alone."""
+    out = Path(out)
+    run = StoredRun(out)
     plt = _pyplot()
+    written = []
     try:
-        vorticity_figure(plt, sim, out / "vorticity.png")
-        history_figure(plt, sim, rows, out / "history.png")
-        if sim.solution is not None:
-            profile_figure(plt, sim, out / "profile.png")
-        if sim.theory is not None:
-            trajectory_figure(plt, sim, rows, out / "trajectories.png")
+        vorticity_figure(plt, run, out / "vorticity.png")
+        history_figure(plt, run, run.rows, out / "history.png")
+        written += ["vorticity.png", "history.png"]
+        if run.solution is not None:
+            profile_figure(plt, run, out / "profile.png")
+            written.append("profile.png")
+        if run.theory is not None:
+            trajectory_figure(plt, run, run.rows, out / "trajectories.png")
+            written.append("trajectories.png")
     finally:
         plt.close("all")
+    return written
 
 
-def _field_window(sim):
-    if sim.solution is not None:
-        return sim.solution.center(sim.time), 3.0 * sim.solution.core_radius(sim.time)
-    p = sim.blobs.positions
+def _field_window(run):
+    if run.solution is not None:
+        return run.solution.center(run.time), 3.0 * run.solution.core_radius(run.time)
+    p = run.blobs.positions
     lo, hi = p.min(axis=0), p.max(axis=0)
-    return 0.5 * (lo + hi), 0.5 * float((hi - lo).max()) + 3 * float(sim.blobs.core_radius.max())
+    return 0.5 * (lo + hi), 0.5 * float((hi - lo).max()) + 3 * float(run.blobs.core_radius.max())
 
 
-def vorticity_figure(plt, sim, path):
-    center, half = _field_window(sim)
+def vorticity_figure(plt, run, path):
+    center, half = _field_window(run)
     s = np.linspace(-half, half, 121)
     gx, gy = np.meshgrid(center[0] + s, center[1] + s, indexing="ij")
     grid = np.column_stack((gx.ravel(), gy.ravel()))
-    omega = sim.vorticity(grid).reshape(gx.shape)
-    panels = 1 if sim.solution is None else 2
+    omega = run.vorticity(grid).reshape(gx.shape)
+    panels = 1 if run.solution is None else 2
     fig, axes = plt.subplots(1, panels, figsize=(5.2 * panels, 4.4), squeeze=False)
     ax = axes[0, 0]
     im = ax.pcolormesh(gx, gy, omega, shading="auto", cmap="RdBu_r",
                        vmin=-np.abs(omega).max(), vmax=np.abs(omega).max())
     fig.colorbar(im, ax=ax, label="vorticity")
-    ax.set_title(f"blob vorticity, t = {sim.time:.4g}")
-    if sim.solution is not None:
-        exact = sim.solution.vorticity(grid, sim.time).reshape(gx.shape)
+    ax.set_title(f"blob vorticity, t = {run.time:.4g}")
+    if run.solution is not None:
+        exact = run.solution.vorticity(grid, run.time).reshape(gx.shape)
         ax = axes[0, 1]
         err = (omega - exact) / np.abs(exact).max()
         im = ax.pcolormesh(gx, gy, err, shading="auto", cmap="PuOr")
@@ -73,11 +125,11 @@ def vorticity_figure(plt, sim, path):
     _save(fig, path)
 
 
-def history_figure(plt, sim, rows, path):
+def history_figure(plt, run, rows, path):
     t = np.array([float(r["t"]) for r in rows])
     fig, axes = plt.subplots(1, 3, figsize=(14, 4))
     init = rows[0]
-    scales = sim.scales
+    scales = run.scales
     for name in ("circulation", "impulse_x", "impulse_y"):
         values = np.array([float(r[name]) for r in rows])
         axes[0].plot(t, (values - float(init[name])) / scales[name], label=name)
@@ -85,8 +137,8 @@ def history_figure(plt, sim, rows, path):
     axes[0].legend()
     ang = np.array([float(r["angular_impulse"]) for r in rows])
     axes[1].plot(t, ang - ang[0], label="blobs")
-    s = sim.scene
-    expected = [sim_expected(sim, ti) - ang[0] for ti in t]
+    s = run.scene
+    expected = [expected_angular(run, ti) - ang[0] for ti in t]
     axes[1].plot(t, expected, "k--", label="exact")
     axes[1].set_title("angular impulse growth")
     axes[1].legend()
@@ -105,37 +157,37 @@ def history_figure(plt, sim, rows, path):
     _save(fig, path)
 
 
-def sim_expected(sim, t):
+def expected_angular(run, t):
     from .diagnostics import expected_invariants
 
-    s = sim.scene
-    return expected_invariants(sim.initial_invariants, s.viscosity, s.flow.freestream,
+    s = run.scene
+    return expected_invariants(run.initial_invariants, s.viscosity, s.flow.freestream,
                                t - s.time.start)["angular_impulse"]
 
 
-def profile_figure(plt, sim, path):
-    center = sim.solution.center(sim.time)
-    rmax = 3.0 * sim.solution.core_radius(sim.time)
+def profile_figure(plt, run, path):
+    center = run.solution.center(run.time)
+    rmax = 3.0 * run.solution.core_radius(run.time)
     r = np.linspace(0.0, rmax, 200)
     line = np.column_stack((center[0] + r, np.full_like(r, center[1])))
     fig, ax = plt.subplots(figsize=(6, 4))
-    ax.plot(r, sim.solution.vorticity(line, sim.time), "k-", label="analytic")
-    ax.plot(r, sim.vorticity(line), "r--", label="blobs")
-    b = sim.blobs
+    ax.plot(r, run.solution.vorticity(line, run.time), "k-", label="analytic")
+    ax.plot(r, run.vorticity(line), "r--", label="blobs")
+    b = run.blobs
     rb = np.hypot(*(b.positions - center).T)
     near = rb < rmax
     ax.plot(rb[near], b.vorticity[near], ".", ms=2, alpha=0.4, label=r"particle $\Omega_i / dV_i$")
     ax.set_xlabel("r")
     ax.set_ylabel("vorticity")
-    ax.set_title(f"radial profile, t = {sim.time:.4g}")
+    ax.set_title(f"radial profile, t = {run.time:.4g}")
     ax.legend()
     fig.tight_layout()
     _save(fig, path)
 
 
-def trajectory_figure(plt, sim, rows, path):
+def trajectory_figure(plt, run, rows, path):
     """Each vortex's centroid over time, and the measured quantity against its theory."""
-    theory = sim.theory
+    theory = run.theory
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
     k = 1
     while f"vortex{k}_x" in rows[0]:

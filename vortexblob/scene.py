@@ -2,7 +2,7 @@
 
 A case file is data: nothing in it is evaluated. Every table is a frozen dataclass
 whose fields say the type and, through `check`, the allowed range of each key;
-`_build` refuses unknown keys, missing keys and bad values with a `SceneError`
+`schema.build` refuses unknown keys, missing keys and bad values with a `SceneError`
 that names the file, the table and the key.
 """
 
@@ -10,52 +10,24 @@ from __future__ import annotations
 
 import math
 import sys
-import typing
-from dataclasses import MISSING, dataclass, field, fields, replace
+from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import Any
+
+from . import biot_savart, diffusion, initial, integrators
+from .schema import InputError, SceneError, build, key, non_negative, one_of, positive, unit_interval
 
 if sys.version_info >= (3, 11):
     import tomllib
 else:  # pragma: no cover
     import tomli as tomllib
 
+__all__ = ["Scene", "SceneError", "InputError", "load_case", "from_dict", "apply_overrides",
+           "parse_value", "with_changes"]
+
 SCHEMA = 1
-
-
-class SceneError(ValueError):
-    """Bad input: `where` names the file and table, `key` the key."""
-
-    def __init__(self, source: str, table: str, key: str | None, message: str):
-        self.source, self.table, self.key = source, table, key
-        place = f"[{table}]" if table else "(top level)"
-        if key is not None:
-            place += f" {key}"
-        super().__init__(f"{source}: {place}: {message}")
-
-
-# ---- range checks -----------------------------------------------------------
-
-def positive(v):
-    return None if v > 0 else "must be > 0"
-
-
-def non_negative(v):
-    return None if v >= 0 else "must be >= 0"
-
-
-def unit_interval(v):
-    return None if 0 <= v < 1 else "must be in [0, 1)"
-
-
-def one_of(*choices):
-    def check(v):
-        return None if v in choices else f"must be one of {', '.join(map(repr, choices))}"
-    return check
-
-
-def key(default=MISSING, check=None):
-    return field(default=default, metadata={"check": check})
+#: More steps than this are refused as a mistake of input.
+MAX_STEPS = 100_000_000
 
 
 # ---- tables -----------------------------------------------------------------
@@ -90,13 +62,17 @@ class Time:
     end: float
     dt: float = key(check=positive)
     start: float = 0.0
-    integrator: str = key("rk2", one_of("euler", "rk2", "rk4"))
+    integrator: str = key("rk2", one_of(*integrators.INTEGRATORS))
+
+    @property
+    def steps(self) -> int:
+        """Steps from start to end: the last one is shortened to end exactly at `end`."""
+        return max(1, int(math.ceil((self.end - self.start) / self.dt - 1e-9)))
 
 
 @dataclass(frozen=True)
 class Diffusion:
-    scheme: str = key("auto", one_of("auto", "sph", "sph_field", "pse", "pse4", "mps",
-                                      "core_spreading", "random_walk", "none"))
+    scheme: str = key("auto", one_of("auto", *diffusion.SCHEMES))
     substep: bool = True
     seed: int = key(0, non_negative)
 
@@ -108,9 +84,9 @@ class Remesh:
 
 @dataclass(frozen=True)
 class Velocity:
-    method: str = key("auto", one_of("direct", "fmm", "auto"))
+    method: str = key("auto", one_of(*biot_savart.METHODS))
     tolerance: float = key(1e-8, lambda v: None if 0 < v < 1 else "must be in (0, 1)")
-    precision: str = key("float64", one_of("float64", "float32"))
+    precision: str = key("float64", one_of(*biot_savart.PRECISIONS))
 
 
 @dataclass(frozen=True)
@@ -164,69 +140,12 @@ def _plain(value):
 
 # ---- building ---------------------------------------------------------------
 
-def _convert(value, annotation, source, table, name):
-    def bad(why):
-        return SceneError(source, table, name, f"{why} (got {value!r})")
-
-    if annotation is float:
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise bad("must be a number")
-        if not math.isfinite(value):
-            raise bad("must be finite")
-        return float(value)
-    if annotation is int:
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise bad("must be an integer")
-        return value
-    if annotation is bool:
-        if not isinstance(value, bool):
-            raise bad("must be true or false")
-        return value
-    if annotation is str:
-        if not isinstance(value, str):
-            raise bad("must be a string")
-        return value
-    if typing.get_origin(annotation) is tuple:
-        args = typing.get_args(annotation)
-        if not isinstance(value, (list, tuple)) or len(value) != len(args):
-            raise bad(f"must be a list of {len(args)} numbers")
-        return tuple(_convert(v, a, source, table, name) for v, a in zip(value, args))
-    raise TypeError(f"unsupported annotation {annotation!r}")  # pragma: no cover
-
-
-def build(cls, table: Any, source: str, where: str, skip=()):
-    """Instantiate the dataclass `cls` from a TOML table, naming what is wrong."""
-    if not isinstance(table, dict):
-        raise SceneError(source, where, None, f"must be a table, got {table!r}")
-    hints = typing.get_type_hints(cls)
-    known = {f.name: f for f in fields(cls) if f.name not in skip}
-    unknown = sorted(set(table) - set(known))
-    if unknown:
-        raise SceneError(source, where, unknown[0],
-                         f"unknown key; known keys are {', '.join(sorted(known))}")
-    values = {}
-    for name, f in known.items():
-        if name not in table:
-            if f.default is MISSING and f.default_factory is MISSING:
-                raise SceneError(source, where, name, "missing required key")
-            continue
-        value = _convert(table[name], hints[name], source, where, name)
-        check = f.metadata.get("check")
-        problem = check(value) if check else None
-        if problem:
-            raise SceneError(source, where, name, f"{problem} (got {value!r})")
-        values[name] = value
-    return cls(**values)
-
-
 TABLES = {"flow": Flow, "discretization": Discretization, "time": Time,
           "diffusion": Diffusion, "remesh": Remesh, "velocity": Velocity, "output": Output}
 
 
 def from_dict(data: dict, source: str = "<scene>") -> Scene:
     """Build and validate a scene from parsed case-file data."""
-    from . import initial
-
     top = {"schema", "name", "description", "vortices", *TABLES}
     unknown = sorted(set(data) - top)
     if unknown:
@@ -251,6 +170,10 @@ def from_dict(data: dict, source: str = "<scene>") -> Scene:
     t = tables["time"]
     if not t.end > t.start:
         raise SceneError(source, "time", "end", f"must be > time.start = {t.start} (got {t.end})")
+    steps = (t.end - t.start) / t.dt
+    if not steps <= MAX_STEPS:
+        raise SceneError(source, "time", "dt", f"(end - start) / dt = {steps:.3g} steps "
+                         f"is more than {MAX_STEPS:.0e}; use a larger dt")
     raw = data.get("vortices")
     if not isinstance(raw, list) or not raw:
         raise SceneError(source, "vortices", None, "at least one [[vortices]] entry is required")
@@ -266,6 +189,7 @@ def from_dict(data: dict, source: str = "<scene>") -> Scene:
         raise SceneError(source, "diffusion", "scheme", "a scene of point vortices alone has no "
                          "lattice to diffuse onto with scheme 'sph'; use 'core_spreading' or a "
                          "gaussian vortex")
+    initial.check_lattice(scene)
     return scene
 
 
