@@ -32,6 +32,10 @@ class Scheme:
     """Base: no diffusion, no limit."""
 
     name = "none"
+    #: The scheme draws random numbers from `diffusion.seed`.
+    seeded = False
+    #: The scheme needs lattice neighbours (refused for point vortices alone).
+    needs_lattice = False
 
     def __init__(self, viscosity, discretization, settings=None):
         self.viscosity = viscosity
@@ -84,6 +88,7 @@ class SPHDiffusion(KernelScheme):
     """
 
     name = "sph"
+    needs_lattice = True
 
     def rates(self, positions, circulation, core_radius, area):
         _, lap = operators.blob_field(positions, positions, circulation, core_radius,
@@ -257,6 +262,7 @@ class RandomWalk(Scheme):
     independent of the thread count; its error falls like N^-1/2."""
 
     name = "random_walk"
+    seeded = True
 
     def __init__(self, viscosity, discretization, settings=None):
         super().__init__(viscosity, discretization, settings)

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import diffusion
 from . import io as vio
 from .schema import InputError
 
@@ -38,7 +39,7 @@ def run_info(scene) -> dict:
     return {"scene": scene.to_dict(), "source": scene.source, "vortexblob": __version__,
             "numba": numba.__version__, "numpy": np.__version__, "python": platform.python_version(),
             "threads": numba.get_num_threads(),
-            "seed": scene.diffusion.seed if scene.scheme == "random_walk" else None}
+            "seed": scene.diffusion.seed if diffusion.get(scene.scheme).seeded else None}
 
 
 class Recorder:

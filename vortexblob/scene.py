@@ -185,10 +185,10 @@ def from_dict(data: dict, source: str = "<scene>") -> Scene:
         problem = vortex.check(scene)
         if problem:
             raise SceneError(source, f"vortices[{i}]", problem[0], problem[1])
-    if scene.scheme == "sph" and all(v.type == "point" for v in vortices):
+    if diffusion.get(scene.scheme).needs_lattice and all(not v.on_lattice() for v in vortices):
         raise SceneError(source, "diffusion", "scheme", "a scene of point vortices alone has no "
-                         "lattice to diffuse onto with scheme 'sph'; use 'core_spreading' or a "
-                         "gaussian vortex")
+                         f"lattice to diffuse onto with scheme {scene.scheme!r}; use "
+                         "'core_spreading' or a gaussian vortex")
     initial.check_lattice(scene)
     return scene
 

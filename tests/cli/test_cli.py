@@ -8,25 +8,12 @@ import sys
 import numpy as np
 import pytest
 
-from tests.conftest import CASES, ROOT, write_case
+from tests.helpers import CASE_FILES, CASES, ROOT, vortexblob, write_case
 
-def is_study(path):
-    import tomllib
-
-    return "axes" in tomllib.loads(path.read_text())
-
-
-CASE_FILES = sorted(p for p in CASES.glob("*.toml") if not is_study(p))
-STUDY_FILES = sorted(p for p in CASES.glob("*.toml") if is_study(p))
 DESIGN_FILES = ("summary.json", "diagnostics.csv", "particles.pvd", "checkpoint.npz",
                 "vorticity.png", "history.png", "run.json")
 COLUMNS = ["t", "step", "n_blobs", "circulation", "impulse_x", "impulse_y", "angular_impulse",
            "enstrophy", "error_l2", "error_linf", "wall_seconds"]
-
-
-def vortexblob(*args, cwd=ROOT, timeout=600):
-    return subprocess.run([sys.executable, "-m", "vortexblob", *map(str, args)], cwd=cwd,
-                          capture_output=True, text=True, timeout=timeout)
 
 
 def first_steps(path):
@@ -48,6 +35,7 @@ def test_every_case_runs_a_few_steps(tmp_path, path):
     assert summary["steps"] == 2
 
 
+@pytest.mark.slow
 def test_the_shipped_case_meets_its_promises(tmp_path):
     out = tmp_path / "lo"
     result = vortexblob("run", CASES / "lamb_oseen.toml", "--out", out)
@@ -99,6 +87,7 @@ every = 20
 """
 
 
+@pytest.mark.slow
 def test_a_scene_written_from_scratch_agrees_with_its_analytic_solution(tmp_path):
     path = write_case(tmp_path / "scratch.toml", FROM_SCRATCH)
     result = vortexblob("run", path, "--out", tmp_path / "run", "--quiet")
@@ -150,6 +139,7 @@ def test_refused_diffusion_number_exits_3(tmp_path):
     assert "limit" in result.stderr and "Traceback" not in result.stderr
 
 
+@pytest.mark.slow
 def test_interrupted_run_resumes_to_the_same_final_state(tmp_path, monkeypatch):
     from vortexblob import Simulation, cli, load_case
     from vortexblob import io as vio
@@ -183,3 +173,39 @@ def test_interrupted_run_resumes_to_the_same_final_state(tmp_path, monkeypatch):
     rows_a = (full / "diagnostics.csv").read_text().splitlines()
     rows_b = (part / "diagnostics.csv").read_text().splitlines()
     assert [r.split(",")[:10] for r in rows_a] == [r.split(",")[:10] for r in rows_b]
+
+
+@pytest.mark.parametrize("error", [RuntimeError, ValueError, KeyError])
+def test_an_exception_inside_the_run_is_an_internal_error(tmp_path, monkeypatch, capsys, error):
+    from vortexblob import cli
+    from vortexblob.simulation import Simulation
+
+    def broken(self):
+        raise error("injected")
+
+    monkeypatch.setattr(Simulation, "advance", broken)
+    out = tmp_path / "out"
+    code = cli.main(["run", str(CASES / "lamb_oseen.toml"), "--out", str(out), "--quiet",
+                     *first_steps(CASES / "lamb_oseen.toml")])
+    err = capsys.readouterr().err
+    assert code == 1, err
+    assert f"internal error: {error.__name__}" in err and str(out / "error.log") in err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert "injected" in (out / "error.log").read_text()
+
+
+def test_plot_redraws_every_figure_from_the_stored_files_alone(tmp_path, capsys):
+    from vortexblob import cli
+
+    out = tmp_path / "pair"
+    case = CASES / "corotating_pair.toml"
+    assert cli.main(["run", str(case), "--out", str(out), "--quiet", *first_steps(case)]) == 0
+    figures = ("vorticity.png", "history.png", "trajectories.png")
+    drawn = {name: (out / name).read_bytes() for name in figures}
+    for name in figures + ("summary.json", "checkpoint.npz"):
+        (out / name).unlink()
+    assert cli.main(["plot", str(out)]) == 0
+    for name in figures:
+        assert (out / name).read_bytes() == drawn[name], name
+    assert cli.main(["plot", str(tmp_path)]) == 2
+    assert "not a run folder" in capsys.readouterr().err

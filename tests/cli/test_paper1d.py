@@ -5,9 +5,11 @@ import re
 
 import pytest
 
-from tests.cli.test_cli import vortexblob
+from tests.helpers import vortexblob
 
 FIGURES = [f"fig{n:02d}.png" for n in range(2, 21)]
+pytestmark = pytest.mark.slow
+
 TABLES = ["section5_errors", "tables4_5_errors", "table4", "table5", "agreement",
           "threshold_scan", "section7_errors", "section6_3_errors", "reference_convergence",
           "poisson_alternative"]

@@ -1,7 +1,6 @@
 """Crashes, interrupts, restarts and extremes: nothing lost, nothing silent."""
 
 import json
-import os
 import random
 import signal
 import subprocess
@@ -11,8 +10,7 @@ import time
 import numpy as np
 import pytest
 
-from tests.cli.test_cli import vortexblob
-from tests.conftest import CASES, ROOT, lamb_oseen_scene
+from tests.helpers import CASES, ROOT, lamb_oseen_scene, vortexblob
 from vortexblob import NumericalFailure, Simulation
 from vortexblob import io as vio
 
@@ -27,12 +25,20 @@ def start_run(out):
                             cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
-def wait_for(path, proc, timeout=120):
+def wait_for(path, proc, timeout=120, step=0):
+    """Wait until the checkpoint at `path` exists and holds at least `step` steps."""
     t0 = time.time()
-    while not path.exists():
+    while not path.exists() or checkpoint_step(path) < step:
         assert proc.poll() is None, proc.stderr.read()
         assert time.time() - t0 < timeout
         time.sleep(0.02)
+
+
+def checkpoint_step(path):
+    try:  # written by rename, so a file that exists is whole
+        return int(vio.read_checkpoint(path)["step"])
+    except FileNotFoundError:
+        return -1
 
 
 def final_state(out):
@@ -48,12 +54,12 @@ def uninterrupted(tmp_path_factory):
     return out
 
 
+@pytest.mark.slow
 def test_sigkill_at_a_random_step_then_resume_gives_identical_arrays(tmp_path, uninterrupted):
-    rng = random.Random(os.getpid())
+    target = random.Random(20141124).randrange(3, STEPS // 2)
     out = tmp_path / "killed"
     proc = start_run(out)
-    wait_for(out / "checkpoint.npz", proc)
-    time.sleep(rng.uniform(0.0, 1.0))
+    wait_for(out / "checkpoint.npz", proc, step=target)
     assert proc.poll() is None, "the run ended before it could be killed"
     proc.send_signal(signal.SIGKILL)
     proc.wait()
@@ -68,6 +74,7 @@ def test_sigkill_at_a_random_step_then_resume_gives_identical_arrays(tmp_path, u
     assert summary["steps"] == STEPS
 
 
+@pytest.mark.slow
 def test_sigint_writes_a_checkpoint_exits_130_and_resumes(tmp_path, uninterrupted):
     out = tmp_path / "interrupted"
     proc = start_run(out)
@@ -83,6 +90,7 @@ def test_sigint_writes_a_checkpoint_exits_130_and_resumes(tmp_path, uninterrupte
         assert np.array_equal(value, final_state(out)[name]), name
 
 
+@pytest.mark.slow
 def test_corrupt_and_foreign_checkpoints_are_refused(tmp_path, uninterrupted):
     import shutil
 
@@ -154,11 +162,11 @@ def test_large_viscosity_is_substepped_and_stays_accurate():
     scene = lamb_oseen_scene(nu=1.0, start=0.01, end=0.03, h=0.05, dt=0.01, remesh=0,
                              threshold=1e-6)
     sim = Simulation(scene)
-    assert sim.diffusion_number == pytest.approx(4.0) and sim.substeps == 3
+    assert sim.plan.diffusion_number == pytest.approx(4.0) and sim.plan.substeps == 3
     sim.run()
     reference = Simulation(lamb_oseen_scene(nu=1.0, start=0.01, end=0.03, h=0.05, dt=0.0025,
                                             remesh=0, threshold=1e-6))
-    assert reference.substeps == 1
+    assert reference.plan.substeps == 1
     reference.run()
     # the O(sigma^2) error of the scheme, plus rk2's time error at the sub-step (3.3e-3)
     assert sim.errors()["l2"] == pytest.approx(reference.errors()["l2"], rel=0.1)
@@ -222,6 +230,7 @@ print(len(sim.blobs), resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024 
 """
 
 
+@pytest.mark.slow
 def test_a_million_blobs_fit_in_bounded_memory():
     """Lattice, FMM velocity and one diffusion evaluation of 10^6 blobs, in a fresh process."""
     result = subprocess.run([sys.executable, "-c", MILLION], cwd=ROOT, capture_output=True,

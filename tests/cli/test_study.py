@@ -8,8 +8,7 @@ import time
 
 import pytest
 
-from tests.cli.test_cli import STUDY_FILES, vortexblob
-from tests.conftest import CASES, ROOT
+from tests.helpers import CASES, ROOT, STUDY_FILES, vortexblob
 
 STUDY = """
 schema = 1
@@ -26,6 +25,18 @@ def free_port():
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
+
+
+def wait_for_port(port, proc, timeout=60):
+    """Wait until something accepts connections on 127.0.0.1:port."""
+    t0 = time.time()
+    while True:
+        assert proc.poll() is None, "the scheduler exited"
+        with socket.socket() as s:
+            if s.connect_ex(("127.0.0.1", port)) == 0:
+                return
+        assert time.time() - t0 < timeout, "the scheduler did not start listening"
+        time.sleep(0.05)
 
 
 def read(path):
@@ -50,6 +61,7 @@ def check(rows):
         assert fine < coarse  # refining the spacing helps both schemes
 
 
+@pytest.mark.slow
 def test_study_through_a_running_scheduler_and_worker(tmp_path, study_file):
     port = free_port()
     address = f"tcp://127.0.0.1:{port}"
@@ -57,7 +69,7 @@ def test_study_through_a_running_scheduler_and_worker(tmp_path, study_file):
                                "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
                               cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
     try:
-        time.sleep(2.0)
+        wait_for_port(port, procs[0])
         procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker",
                                        address, "--nthreads", "1", "--no-dashboard"],
                                       cwd=ROOT, stdout=subprocess.DEVNULL,
@@ -74,6 +86,7 @@ def test_study_through_a_running_scheduler_and_worker(tmp_path, study_file):
             p.wait(timeout=30)
 
 
+@pytest.mark.slow
 def test_study_on_the_default_local_cluster_and_plot_only(tmp_path, study_file):
     result = vortexblob("study", study_file, "--out", tmp_path / "out", timeout=300)
     assert result.returncode == 0, result.stderr
@@ -88,6 +101,19 @@ def test_a_bad_point_is_bad_input(tmp_path, study_file):
     study_file.write_text(study_file.read_text().replace('"pse"]', '"magic"]'))
     result = vortexblob("study", study_file, "--out", tmp_path / "out")
     assert result.returncode == 2 and "not a valid case" in result.stderr
+
+
+@pytest.mark.parametrize("axis, values, why", [
+    ("time.dt", "[0.05, 1e-12]", "steps"),
+    ("vortices.0.circulation", "[1.0, 0.0]", "nothing to simulate"),
+])
+def test_a_point_that_would_fail_midway_is_refused_before_any_point_runs(
+        tmp_path, study_file, axis, values, why):
+    study_file.write_text(study_file.read_text() + f'"{axis}" = {values}\n')
+    result = vortexblob("study", study_file, "--out", tmp_path / "out")
+    assert result.returncode == 2, result.stderr
+    assert "not a valid case" in result.stderr and why in result.stderr
+    assert not (tmp_path / "out").exists()
 
 
 @pytest.mark.parametrize("path", STUDY_FILES, ids=[p.stem for p in STUDY_FILES])

@@ -4,18 +4,9 @@ import numba
 import numpy as np
 import pytest
 
-from vortexblob import analytic, biot_savart, initial
-from tests.conftest import lamb_oseen_scene
-
-
-def sets(rng):
-    n = 700
-    yield "uniform", rng.random((n, 2)), rng.normal(size=n), np.full(n, 0.03)
-    yield "clustered", rng.normal(0, 0.01, (n, 2)), rng.normal(size=n), 0.002 + 0.01 * rng.random(n)
-    line = np.column_stack((np.linspace(0, 1, n), np.zeros(n)))
-    yield "collinear", line, rng.normal(size=n), np.full(n, 0.01)
-    p = np.repeat(rng.random((n // 2, 2)), 2, axis=0)
-    yield "coincident", p, rng.normal(size=p.shape[0]), np.full(p.shape[0], 0.05)
+from vortexblob import analytic, baselines, biot_savart, fastexp, initial
+from tests.helpers import blob_sets as sets
+from tests.helpers import lamb_oseen_scene, velocity_reference
 
 
 def test_direct_sum_matches_the_numpy_reference(rng):
@@ -23,7 +14,7 @@ def test_direct_sum_matches_the_numpy_reference(rng):
         targets = np.vstack([p[:50], rng.random((50, 2))])
         for t in (None, targets):
             fast = biot_savart.velocity(p, g, s, t, method="direct")
-            ref = biot_savart.velocity_reference(p, g, s, t)
+            ref = velocity_reference(p, g, s, t)
             assert np.abs(fast - ref).max() <= 1e-14 * np.abs(ref).max(), name
 
 
@@ -31,9 +22,9 @@ def test_plain_loop_is_the_same_sum(rng):
     p, g, s = rng.random((300, 2)), rng.normal(size=300), np.full(300, 0.05)
     u = np.empty(300)
     v = np.empty(300)
-    biot_savart.velocity_plain(p[:, 0].copy(), p[:, 1].copy(), g, s, p[:, 0].copy(),
+    baselines.velocity_plain(p[:, 0].copy(), p[:, 1].copy(), g, s, p[:, 0].copy(),
                                p[:, 1].copy(), u, v)
-    ref = biot_savart.velocity_reference(p, g, s)
+    ref = velocity_reference(p, g, s)
     assert np.abs(np.column_stack((u, v)) - ref).max() <= 1e-13 * np.abs(ref).max()
 
 
@@ -45,7 +36,7 @@ def test_vectorised_exponential_is_accurate_to_a_few_ulp():
     def evaluate(values):
         out = np.empty_like(values)
         for i in range(values.size):
-            out[i] = biot_savart.one_minus_exp(values[i])
+            out[i] = fastexp.one_minus_exp(values[i])
         return out
 
     got = evaluate(a)
@@ -96,8 +87,8 @@ def test_bad_shapes_and_methods_are_refused():
 def test_numpy_baseline_is_the_same_sum(rng):
     p, g, s = rng.random((500, 2)), rng.normal(size=500), np.full(500, 0.03)
     p[1] = p[0]
-    ref = biot_savart.velocity_reference(p, g, s)
-    assert np.abs(biot_savart.velocity_numpy(p, g, s) - ref).max() <= 1e-13 * np.abs(ref).max()
+    ref = velocity_reference(p, g, s)
+    assert np.abs(baselines.velocity_numpy(p, g, s) - ref).max() <= 1e-13 * np.abs(ref).max()
 
 
 @pytest.mark.parametrize("sigma, split", [(0.01, True), (0.05, False)])
@@ -106,7 +97,7 @@ def test_float32_storage_keeps_1e_6_accuracy_far_from_the_origin(rng, sigma, spl
     g, s = rng.normal(size=3000), np.full(3000, sigma)
     assert (biot_savart.near_fraction(p, s) < biot_savart.SPLIT_BELOW) == split
     p[1] = p[0]
-    ref = biot_savart.velocity_reference(p, g, s, p[:300])
+    ref = velocity_reference(p, g, s, p[:300])
     u = biot_savart.velocity(p, g, s, method="direct", precision="float32")
     assert np.abs(u[:300] - ref).max() <= 1e-6 * np.abs(ref).max()
     assert np.all(np.isfinite(u))
@@ -134,7 +125,7 @@ def test_far_near_split_is_the_same_sum_to_round_off(rng):
         for t in (p, targets):
             split = biot_savart._direct(p, g, s, t, "float64", split=True)
             single = biot_savart._direct(p, g, s, t, "float64", split=False)
-            ref = biot_savart.velocity_reference(p, g, s, t)
+            ref = velocity_reference(p, g, s, t)
             assert np.abs(split - ref).max() <= 1e-14 * np.abs(ref).max(), name
             assert np.abs(split - single).max() <= 1e-14 * np.abs(ref).max(), name
 

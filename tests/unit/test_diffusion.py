@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from vortexblob import NumericalFailure, Simulation, diffusion, integrators
-from tests.conftest import lamb_oseen_scene
+from tests.helpers import lamb_oseen_scene
 
 
 def patch(overlap, n=36, h=1.0):
@@ -19,7 +19,7 @@ def growth(overlap, number, integrator_name, steps=300, seed=1):
     """max|Omega| after `steps` pure-diffusion steps at diffusion number nu dt / h^2,
     from random circulations of max 1, positions fixed."""
     scene = lamb_oseen_scene(overlap=overlap, h=1.0, nu=1.0)
-    scheme = diffusion.get("sph")(scene)
+    scheme = diffusion.build(scene)
     positions, sigma, area = patch(overlap)
     rng = np.random.default_rng(seed)
     circulation = rng.uniform(-1, 1, positions.shape[0])
@@ -32,11 +32,12 @@ def growth(overlap, number, integrator_name, steps=300, seed=1):
     return np.abs(state[0]).max()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("overlap", [0.75, 1.0, 1.5])
 @pytest.mark.parametrize("name", ["euler", "rk4"])
 def test_limit_separates_stable_from_unstable_runs(overlap, name):
     scene = lamb_oseen_scene(overlap=overlap, h=1.0, nu=1.0)
-    limit = diffusion.get("sph")(scene).diffusion_limit(integrators.get(name))
+    limit = diffusion.build(scene).limit(integrators.get(name))
     assert growth(overlap, 0.97 * limit, name) < 1.0
     assert growth(overlap, 1.10 * limit, name) > 1e3
 
@@ -44,7 +45,7 @@ def test_limit_separates_stable_from_unstable_runs(overlap, name):
 def test_limit_scales_with_overlap_squared():
     rk2 = integrators.get("rk2")
     for overlap in (1.0, 1.5, 2.0, 3.0):
-        limit = diffusion.get("sph")(lamb_oseen_scene(overlap=overlap)).diffusion_limit(rk2)
+        limit = diffusion.build(lamb_oseen_scene(overlap=overlap)).limit(rk2)
         assert limit / overlap ** 2 == pytest.approx(math.e, rel=2e-3)
 
 
@@ -52,10 +53,10 @@ def test_beyond_the_limit_the_step_is_substepped_and_stays_accurate():
     # nu dt / h^2 = 0.05 * 0.08 / 0.04^2 = 2.5, beyond 0.9 x the rk2 limit 2.72.
     base = dict(nu=0.05, h=0.04, start=0.5, end=0.66, remesh=0, threshold=1e-7)
     coarse = Simulation(lamb_oseen_scene(dt=0.08, **base))
-    assert coarse.substeps == 2
+    assert coarse.plan.substeps == 2
     coarse.run()
     half = Simulation(lamb_oseen_scene(dt=0.04, **base))
-    assert half.substeps == 1
+    assert half.plan.substeps == 1
     half.run()
     assert np.allclose(coarse.blobs.circulation, half.blobs.circulation, rtol=0, atol=1e-15)
     fine = Simulation(lamb_oseen_scene(dt=0.01, **base))

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from vortexblob import Simulation, biot_savart
-from tests.conftest import lamb_oseen_scene
-from tests.unit.test_biot_savart import sets
+from tests.helpers import blob_sets as sets
+from tests.helpers import lamb_oseen_scene
 
 
 @pytest.mark.parametrize("tolerance", [1e-4, 1e-6, 1e-8, 1e-11])

@@ -5,7 +5,7 @@ import pytest
 
 from vortexblob import Simulation, initial, remesh
 from vortexblob.diagnostics import invariants
-from tests.conftest import lamb_oseen_scene
+from tests.helpers import lamb_oseen_scene
 
 
 def test_exact_initialisation_reproduces_the_initial_field():

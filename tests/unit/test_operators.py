@@ -65,6 +65,7 @@ def test_factorised_laplacian_equals_the_double_sum(rng, dim, mode):
     assert np.allclose(lap, lap_lit, rtol=1e-10, atol=1e-10 * np.abs(lap_lit).max())
 
 
+@pytest.mark.slow
 def test_shapes_follow_the_positions(rng):
     x = rng.random(30)
     for layout in (x, x[:, None]):

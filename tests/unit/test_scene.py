@@ -2,7 +2,7 @@ import pytest
 
 from vortexblob import SceneError, load_case
 from vortexblob.scene import parse_value
-from tests.conftest import CASES, write_case
+from tests.helpers import CASES, write_case
 
 GOOD = """
 schema = 1

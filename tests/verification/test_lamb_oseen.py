@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from vortexblob import Simulation
-from tests.conftest import fitted_order, lamb_oseen_scene
+from tests.helpers import fitted_order, lamb_oseen_scene
 
 
 def test_sph_error_is_second_order_in_h_at_fixed_overlap():
@@ -44,7 +44,7 @@ def test_inviscid_gaussian_vortex_keeps_its_invariants_over_100_rk4_steps():
     report = sim.invariant_report()
     for name in ("circulation", "impulse_x", "impulse_y", "angular_impulse"):
         entry = report[name]
-        scale = max(abs(entry["initial"]), sim.scales[name])
+        scale = max(abs(entry["initial"]), sim.reference.scales[name])
         assert abs(entry["final"] - entry["initial"]) <= 1e-10 * scale, name
 
 

@@ -1,12 +1,15 @@
 """Ten core-diffusion times: remeshing keeps the error bounded, without it it grows."""
 
-import sys
-from pathlib import Path
+import pytest
 
 from vortexblob import Simulation
+from tests.helpers import scene_with
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
-from long_runs import scene  # noqa: E402
+
+def scene(scheme, remesh):
+    """The Lamb-Oseen vortex of scripts/long_runs.py, t = 0.5 -> 5."""
+    return scene_with(scheme, nu=0.01, h=0.05, start=0.5, end=5.0, dt=0.02, remesh=remesh,
+                      threshold=1e-10)
 
 
 def errors_at(sim, marks):
@@ -18,6 +21,7 @@ def errors_at(sim, marks):
     return out
 
 
+@pytest.mark.slow
 def test_remeshing_keeps_ten_diffusion_times_accurate():
     marks = (1.0, 5.0)
     kept = errors_at(Simulation(scene("pse", 5)), marks)

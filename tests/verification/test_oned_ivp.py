@@ -70,6 +70,7 @@ def test_reference_and_particles_agree_on_the_viscous_exponential():
     assert np.linalg.norm(r.rho[-1] - rho_ref) / np.linalg.norm(rho_ref) < 0.05
 
 
+@pytest.mark.slow
 def test_crossing_particles_stop_the_run_with_the_snapshots_kept():
     r = ivp.lagrangian(ivp.PROBLEMS["burgers"], "SPH0", snapshots=8)
     assert "particles crossed" in r.failure

@@ -3,11 +3,10 @@
 import numpy as np
 import pytest
 
-from vortexblob import Simulation, diffusion, integrators, operators
-from tests.conftest import fitted_order, scene_with
+from vortexblob import Simulation, diffusion, integrators, operators, stability
+from tests.helpers import ORDER_CASE as LAMB_OSEEN
+from tests.helpers import fitted_order, scene_with
 
-LAMB_OSEEN = dict(nu=0.02, start=0.5, end=1.0, dt=0.025, integrator="rk4", remesh=2,
-                  threshold=1e-6)
 
 
 def test_pse_error_is_second_order_in_h():
@@ -44,9 +43,10 @@ def test_pse_laplacian_of_a_smooth_field(order, tolerance):
     assert np.abs(lap + 13 * f)[inside].max() < tolerance * 13
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scheme", ["pse", "pse4"])
 def test_pse_limit_is_measured(scheme):
-    s = diffusion.get(scheme)(scene_with(scheme, overlap=1.0, h=1.0, nu=1.0))
+    s = diffusion.build(scene_with(scheme, overlap=1.0, h=1.0, nu=1.0))
     rk2 = integrators.get("rk2")
-    predicted = s.diffusion_limit(rk2)
-    assert diffusion.measured_limit(s, rk2) == pytest.approx(predicted, rel=0.02)
+    predicted = s.limit(rk2)
+    assert stability.measured_limit(s, 1.0, rk2) == pytest.approx(predicted, rel=0.02)

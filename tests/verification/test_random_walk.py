@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from vortexblob import Simulation
-from tests.conftest import lamb_oseen_scene
+from tests.helpers import lamb_oseen_scene
 
 
 def walk(h, overlap, seed, **kw):
@@ -16,6 +16,7 @@ def walk(h, overlap, seed, **kw):
         scene.diffusion, scheme="random_walk", seed=seed))
 
 
+@pytest.mark.slow
 def test_error_falls_like_one_over_root_n():
     """At a fixed core sigma = 0.04 the walk is unbiased (exact initialisation), so the
     error is statistical: mean over 4 seeds at three blob counts."""

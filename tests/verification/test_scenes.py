@@ -19,6 +19,7 @@ def run(tmp_path, vortex, spacing, end, dt, flow=None, remesh=5, start=0.0, **ti
     return json.loads((tmp_path / "run" / "summary.json").read_text()), sim
 
 
+@pytest.mark.slow
 def test_corotating_pair_rotates_at_gamma_over_pi_b2(tmp_path):
     vortex = {"type": "pair", "circulation": -2.0, "center": [0.3, -0.2], "separation": 0.8,
               "core_radius": 0.08, "angle": 25.0}
@@ -29,6 +30,7 @@ def test_corotating_pair_rotates_at_gamma_over_pi_b2(tmp_path):
     assert (tmp_path / "run" / "trajectories.png").exists()
 
 
+@pytest.mark.slow
 def test_dipole_translates_at_gamma_over_2_pi_b(tmp_path):
     vortex = {"type": "dipole", "circulation": 1.5, "center": [0.0, 0.5], "separation": 0.6,
               "core_radius": 0.07, "angle": 120.0}
@@ -42,6 +44,7 @@ def test_dipole_translates_at_gamma_over_2_pi_b(tmp_path):
     assert direction @ [math.sin(math.radians(120)), -math.cos(math.radians(120))] > 0.99
 
 
+@pytest.mark.slow
 def test_kirchhoff_ellipse_rotates_at_omega_ab_over_a_plus_b_squared(tmp_path):
     vortex = {"type": "elliptic_patch", "vorticity": -2.0, "center": [0.1, 0.1],
               "semi_axes": [0.6, 0.3], "angle": 40.0, "edge": 0.03}
@@ -51,6 +54,7 @@ def test_kirchhoff_ellipse_rotates_at_omega_ab_over_a_plus_b_squared(tmp_path):
     assert t["relative_error"] < 0.02
 
 
+@pytest.mark.slow
 def test_freestream_carries_the_lamb_oseen_error_along(tmp_path):
     vortex = {"type": "lamb_oseen", "circulation": 1.0, "center": [0.2, 0.1]}
     flow = {"viscosity": 0.02}
@@ -65,13 +69,14 @@ def test_freestream_carries_the_lamb_oseen_error_along(tmp_path):
     # along the way, so the product matches to a few per cent, not exactly)
     inv = moving["invariants"]
     drift = inv["circulation"]["final"] - inv["circulation"]["initial"]
-    c = sim.solution.center(1.0) - sim.origin
+    c = sim.solution.center(1.0) - sim.reference.origin
     assert inv["impulse_x"]["final"] - inv["impulse_x"]["expected"] == pytest.approx(
         drift * c[1], rel=0.05)
     assert inv["impulse_y"]["final"] - inv["impulse_y"]["expected"] == pytest.approx(
         -drift * c[0], rel=0.05)
 
 
+@pytest.mark.slow
 def test_viscous_pair_merges_near_the_critical_core_ratio(tmp_path):
     """Re = |Gamma| / nu = 1000 as in the shipped case, other circulation and separation:
     time scales as b0^2 / Gamma. Critical a / b0: 0.22 (Le Dizes & Verga 2002) to 0.24

@@ -3,7 +3,7 @@
 import pytest
 
 from vortexblob import NumericalFailure, Simulation
-from tests.conftest import fitted_order, scene_with
+from tests.helpers import fitted_order, scene_with
 
 
 def field_scene(**kw):
@@ -16,6 +16,7 @@ def test_second_order_where_stable():
     assert order == pytest.approx(2.0, abs=0.3)
 
 
+@pytest.mark.slow
 def test_refused_where_the_edge_modes_would_grow():
     with pytest.raises(NumericalFailure, match=r"unstable on this blob set.*lambda h\^2 = 0\.4"):
         Simulation(field_scene(h=0.02, end=2.0))
