@@ -55,6 +55,13 @@ def build(x, y, cell_size: float) -> CellList:
     return CellList(order, start, x0, y0, cell_size, nx, ny)
 
 
+def in_cell_order(cells: CellList) -> CellList:
+    """The same cell list for the sources taken in cell order (x[cells.order], ...):
+    its `order` is the identity, so a pair sum reads each cell's sources from
+    contiguous memory, and visits them in the same sequence as before."""
+    return cells._replace(order=np.arange(cells.order.size, dtype=np.int64))
+
+
 @njit(cache=True)
 def _bin(x, y, x0, y0, cell_size, nx, ny):
     n = x.size

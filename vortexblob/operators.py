@@ -257,9 +257,14 @@ def pse_laplacian(positions, omega, volume, sigma, order=2, cutoff=DEFAULT_CUTOF
     sigma = _per_particle(sigma, n, "sigma")
     reach = float(np.sqrt(np.log(1.0 / cutoff) + 2.0 * np.log(np.log(1.0 / cutoff))))
     cells = neighbors.build(xs, ys, reach * np.sqrt(2.0) * float(sigma.max()))
+    # every particle in cell order: contiguous sources, the same sums
+    k = cells.order
+    result = np.empty(n)
+    exchange_sums(xs[k], ys[k], _per_particle(omega, n, "omega")[k],
+                  _per_particle(volume, n, "volume")[k], sigma[k], int(order), reach,
+                  neighbors.in_cell_order(cells), result)
     out = np.empty(n)
-    exchange_sums(xs, ys, _per_particle(omega, n, "omega"), _per_particle(volume, n, "volume"),
-                  sigma, int(order), reach, cells, out)
+    out[k] = result
     return out
 
 
@@ -376,6 +381,7 @@ def blob_field(targets, positions, strength, length, kernel=None, cutoff=DEFAULT
         return out[0], out[1]
     reach = kernel.radius(cutoff)
     cells = neighbors.build(xs, ys, reach * float(length.max()))
-    field_sums(xt, yt, xs, ys, strength, length, kernel.kernel_id, dim, *kernel.params(dim),
-               reach, cells, out)
+    k = cells.order  # the sources in cell order: contiguous, the same sums
+    field_sums(xt, yt, xs[k], ys[k], strength[k], length[k], kernel.kernel_id, dim,
+               *kernel.params(dim), reach, neighbors.in_cell_order(cells), out)
     return out[0], out[1]

@@ -29,7 +29,9 @@ def _save(fig, path: Path):
 class StoredRun:
     """A run folder read back from its files alone: the effective scene (run.json), the
     diagnostics rows, the first and the last particle snapshot (particles.pvd), and
-    the reference point, initial invariants and scales computed from the first."""
+    the reference point, initial invariants and scales computed from the first. Every
+    blob carries the area h^2 of its lattice cell (the initial blobs and the remeshed
+    ones alike), so the snapshots need not store it."""
 
     def __init__(self, out: Path):
         from . import analytic, diagnostics, io, theories
@@ -55,8 +57,7 @@ class StoredRun:
         from .blobs import Blobs
 
         positions, data = io.read_vtu(path)
-        n = positions.shape[0]
-        area = data.get("area", np.full(n, self.scene.discretization.spacing ** 2))
+        area = np.full(positions.shape[0], self.scene.discretization.spacing ** 2)
         return Blobs(positions, data["circulation"], data["core_radius"], area)
 
     def vorticity(self, points):

@@ -86,7 +86,7 @@ class Recorder:
         name = f"particles/step_{sim.step_count:06d}.vtu"
         u = sim.velocity()
         vio.write_vtu(self.out / name, b.positions, {
-            "circulation": b.circulation, "core_radius": b.core_radius, "area": b.area,
+            "circulation": b.circulation, "core_radius": b.core_radius,
             "velocity": np.column_stack((u, np.zeros(len(b)))),
             "vorticity": sim.vorticity(b.positions)})
         self.entries = [e for e in self.entries if e[0] != sim.time] + [(sim.time, name)]
