@@ -14,7 +14,7 @@ from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import Any
 
-from . import biot_savart, diffusion, initial, integrators
+from . import biot_savart, diffusion, initial, integrators, remesh
 from .schema import InputError, SceneError, build, key, non_negative, one_of, positive, unit_interval
 
 if sys.version_info >= (3, 11):
@@ -80,6 +80,7 @@ class Diffusion:
 @dataclass(frozen=True)
 class Remesh:
     every: int = key(0, non_negative)
+    kernel: str = key("m4p", one_of(*remesh.KERNELS))
 
 
 @dataclass(frozen=True)

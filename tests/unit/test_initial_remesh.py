@@ -47,10 +47,11 @@ def random_particles(rng, n=500):
     return rng.normal(0.0, 0.3, (n, 2)) + [0.2, -0.1], rng.normal(size=n)
 
 
+@pytest.mark.parametrize("kernel", sorted(remesh.KERNELS))
 @pytest.mark.parametrize("spacing", [0.05, 0.013])
-def test_remesh_conserves_the_invariants_to_round_off(rng, spacing):
+def test_remesh_conserves_the_invariants_to_round_off(rng, spacing, kernel):
     positions, circulation = random_particles(rng)
-    new_p, new_c = remesh.remesh(positions, circulation, spacing)
+    new_p, new_c = remesh.remesh(positions, circulation, spacing, kernel=kernel)
     area = np.full(circulation.size, spacing ** 2)
     before = invariants(initial.Blobs(positions, circulation, area, area))
     after = invariants(initial.Blobs(new_p, new_c, np.ones_like(new_c), np.ones_like(new_c)))
@@ -61,15 +62,20 @@ def test_remesh_conserves_the_invariants_to_round_off(rng, spacing):
     assert np.allclose(new_p / spacing, np.round(new_p / spacing), atol=1e-9)
 
 
-def test_remesh_of_lattice_blobs_is_the_identity(rng):
+@pytest.mark.parametrize("kernel", sorted(remesh.KERNELS))
+def test_remesh_of_lattice_blobs_is_the_identity(rng, kernel):
     h = 0.1
     i, j = np.meshgrid(np.arange(-5, 6), np.arange(-3, 4), indexing="ij")
     positions = np.column_stack((i.ravel() * h, j.ravel() * h))
     circulation = rng.normal(size=positions.shape[0])
-    new_p, new_c = remesh.remesh(positions, circulation, h)
-    # x / h may round below an integer: its neighbours then get round-off weights.
-    kept = np.abs(new_c) > 1e-13
-    assert np.abs(new_c[~kept]).max(initial=0.0) < 1e-14
+    new_p, new_c = remesh.remesh(positions, circulation, h, kernel=kernel)
+    # x / h may round below an integer: its neighbours then get round-off weights, at most
+    # the stencil's node count times eps |x / h| max|Omega| (the kernels' slopes are < 1).
+    _, reach = remesh.KERNELS[kernel]
+    bound = (2 * reach) ** 2 * np.finfo(float).eps * np.abs(positions / h).max() \
+        * np.abs(circulation).max()
+    kept = np.abs(new_c) > bound
+    assert np.abs(new_c[~kept]).max(initial=0.0) < bound
     new_p, new_c = new_p[kept], new_c[kept]
     order = np.lexsort((new_p[:, 1], new_p[:, 0]))
     ref = np.lexsort((positions[:, 1], positions[:, 0]))
