@@ -15,17 +15,22 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from . import neighbors
+from . import mesh, neighbors
 from .fastexp import one_minus_exp, one_minus_exp_of
 
 TWO_PI = 2.0 * math.pi
-METHODS = ("direct", "fmm", "auto")
+METHODS = ("direct", "fmm", "mesh", "auto")
 
 #: Blob counts above which method "auto" takes the FMM, by pyfmmlib precision level:
 #: the measured crossovers (`vortexblob bench`, 2 cores), where the FMM's time drops below
 #: the direct sum's: level 2 between N = 16,005 and 24,017, level 3 between 24,017 and
 #: 31,981, level 4 between 31,981 and 64,001 (levels 1 and 5 take their neighbours').
 AUTO_CROSSOVER = {1: 20_000, 2: 20_000, 3: 28_000, 4: 48_000, 5: 48_000}
+
+#: Blob counts above which, and tolerances from which, "auto" takes the lattice method
+#: when the spacing is known (measured by `vortexblob bench`, 2 cores).
+MESH_CROSSOVER = 10**12
+MESH_TOLERANCE = 1e-10
 
 #: pyfmmlib's precision levels iprec and the relative accuracy each asks for.
 FMM_LEVELS = ((1, 0.5e-3), (2, 0.5e-6), (3, 0.5e-9), (4, 0.5e-12), (5, 0.5e-15))
@@ -169,13 +174,17 @@ def point_vortex_fmm(positions, circulation, targets, tolerance):
 
 
 def add_near(positions, gamma, sigma, targets, a_max, lo, hi, u, v):
-    """`near_sum` over cell lists of the sources sized to its search radius."""
-    xs = np.ascontiguousarray(positions[:, 0])
-    ys = np.ascontiguousarray(positions[:, 1])
-    cells = neighbors.build(xs, ys, float(sigma.max()) * math.sqrt(2.0 * a_max))
-    near_sum(xs, ys, gamma, 0.5 / (sigma * sigma), a_max, lo, hi,
-             np.ascontiguousarray(targets[:, 0]), np.ascontiguousarray(targets[:, 1]), cells,
-             u, v)
+    """`near_sum` over cell lists of the sources sized to its search radius, the sources
+    and the targets taken in cell order (contiguous memory; the same sums)."""
+    cells = neighbors.build(positions[:, 0], positions[:, 1],
+                            float(sigma.max()) * math.sqrt(2.0 * a_max))
+    s = cells.order
+    t = s if targets is positions else neighbors.build(
+        targets[:, 0], targets[:, 1], cells.cell_size).order
+    ut, vt = u[t], v[t]
+    near_sum(positions[s, 0], positions[s, 1], gamma[s], 0.5 / (sigma[s] * sigma[s]), a_max,
+             lo, hi, targets[t, 0], targets[t, 1], neighbors.in_cell_order(cells), ut, vt)
+    u[t], v[t] = ut, vt
 
 
 #: The direct sum is split into far (no exponential) and near parts when the near disc
@@ -215,11 +224,15 @@ def velocity_fmm(positions, gamma, sigma, targets, tolerance):
     return np.column_stack((u, v))
 
 
-def choose_method(method, n_sources, tolerance=1e-8):
-    """The method `auto` stands for at this blob count and tolerance."""
-    if method == "auto":
-        return "fmm" if n_sources > AUTO_CROSSOVER[fmm_level(tolerance)] else "direct"
-    return method
+def choose_method(method, n_sources, tolerance=1e-8, spacing=None, sigma=None):
+    """The method `auto` stands for at this blob count and tolerance (and, where the
+    lattice spacing is known and the cores are one, whether the mesh is faster)."""
+    if method != "auto":
+        return method
+    if spacing is not None and sigma is not None and n_sources > MESH_CROSSOVER \
+            and tolerance >= MESH_TOLERANCE and np.ptp(sigma) <= 1e-12 * sigma[0]:
+        return "mesh"
+    return "fmm" if n_sources > AUTO_CROSSOVER[fmm_level(tolerance)] else "direct"
 
 
 PRECISIONS = ("float64", "float32")
@@ -257,13 +270,16 @@ def _direct(positions, gamma, sigma, targets, precision, split=True):
 
 
 def velocity(positions, circulation, core_radius, targets=None, method="auto", tolerance=1e-8,
-             precision="float64"):
+             precision="float64", spacing=None):
     """(M, 2) velocity of the blobs at `targets` ((M, 2); None: at the blobs themselves).
 
     method: "direct" (numba direct sum, exact to round-off), "fmm" (pyfmmlib far field
-    plus near correction, relative accuracy `tolerance`) or "auto" (the FMM above
-    the measured crossover, AUTO_CROSSOVER). precision "float32" runs the direct sum in
-    float32 storage and pair arithmetic with float64 sums (relative error about 1e-7).
+    plus near correction, relative accuracy `tolerance`), "mesh" (the lattice convolution
+    of `vortexblob.mesh` on the lattice x = spacing (i, j): exact for blobs on the nodes,
+    relative accuracy `tolerance` off them; blobs of one core radius) or "auto" (the
+    measured fastest at this size and tolerance, `choose_method`). precision "float32"
+    runs the direct sum in float32 storage and pair arithmetic with float64 sums
+    (relative error about 1e-7).
     """
     if method not in METHODS:
         raise ValueError(f"velocity method must be one of {METHODS}, got {method!r}")
@@ -278,9 +294,13 @@ def velocity(positions, circulation, core_radius, targets=None, method="auto", t
         raise ValueError(f"targets must have shape (M, 2), got {targets.shape}")
     gamma = np.ascontiguousarray(np.broadcast_to(np.asarray(circulation, np.float64), (n,)))
     sigma = np.ascontiguousarray(np.broadcast_to(np.asarray(core_radius, np.float64), (n,)))
-    if choose_method(method, n, tolerance) == "fmm" and n > 1:
-        if not 0.0 < tolerance < 1.0:
-            raise ValueError(f"tolerance must be in (0, 1), got {tolerance}")
+    chosen = choose_method(method, n, tolerance, spacing, sigma)
+    if chosen != "direct" and not 0.0 < tolerance < 1.0:
+        raise ValueError(f"tolerance must be in (0, 1), got {tolerance}")
+    if chosen == "mesh":
+        return mesh.velocity(positions, gamma, sigma, None if targets is positions else targets,
+                             spacing, tolerance)
+    if chosen == "fmm" and n > 1:
         return velocity_fmm(positions, gamma, sigma, None if targets is positions else targets,
                             tolerance)
     return _direct(positions, gamma, sigma, targets, precision)

@@ -84,7 +84,8 @@ class Simulation:
         b = self.blobs if blobs is None else blobs
         v = self.scene.velocity
         u = biot_savart.velocity(b.positions, b.circulation, b.core_radius, points,
-                                 method=v.method, tolerance=v.tolerance, precision=v.precision)
+                                 method=v.method, tolerance=v.tolerance, precision=v.precision,
+                                 spacing=self.scene.discretization.spacing)
         return u if self.freestream is None else u + self.freestream
 
     def vorticity(self, points):
@@ -132,11 +133,12 @@ class Simulation:
                 self.remesh()
 
     def remesh(self):
-        """Carry the circulations back onto the lattice (M4'), dropping negligible blobs."""
+        """Carry the circulations back onto the lattice (remesh.kernel), dropping
+        negligible blobs."""
         d = self.scene.discretization
         b = self.blobs
         positions, circulation = remesh.remesh(b.positions, b.circulation, d.spacing,
-                                               d.threshold)
+                                               d.threshold, self.scene.remesh.kernel)
         n = circulation.size
         self.blobs = Blobs(positions, circulation, np.full(n, float(b.core_radius.max())),
                            np.full(n, d.spacing ** 2))
