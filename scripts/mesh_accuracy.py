@@ -33,11 +33,11 @@ def main():
     h = 1.0 / args.n
     p, g, s = blobs(args.n, h)
     rng = np.random.default_rng(7)
-    ratios = (1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0)
+    ratios = (1.0, 1.25, 1.5, 1.75, 2.0, 2.25, 2.5, 3.0, 4.0, 5.0, 8.0)
     print("| kernel | displacement / h | " + " | ".join(f"sigma_f = {r:g} h" for r in ratios)
           + " |")
     print("|---|---|" + "---|" * len(ratios))
-    for kernel in ("m4p", "lambda42"):
+    for kernel in ("gaussian", "lambda42"):
         for disp in (0.25, 0.5):
             q = p + rng.uniform(-disp, disp, p.shape) * h
             ref = biot_savart.velocity(q, g, s, method="direct")

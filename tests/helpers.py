@@ -54,6 +54,7 @@ dt = {dt}
 integrator = "{integrator}"
 [remesh]
 every = {remesh}
+kernel = "{kernel}"
 [output]
 every = 1000
 checkpoint_every = 1000
@@ -69,7 +70,7 @@ def lamb_oseen_scene(**kw):
     from vortexblob import scene as sc
 
     values = dict(nu=0.01, gamma=1.0, cx=0.0, cy=0.0, h=0.04, overlap=1.0, threshold=1e-8,
-                  start=1.0, end=1.2, dt=0.02, integrator="rk2", remesh=5)
+                  start=1.0, end=1.2, dt=0.02, integrator="rk2", remesh=5, kernel="m4p")
     values.update(kw)
     return sc.from_dict(tomllib.loads(LAMB_OSEEN.format(**values)), "<test>")
 

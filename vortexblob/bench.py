@@ -124,19 +124,125 @@ def velocity_rows(quick):
     return rows
 
 
-def step_rows(quick):
-    """Wall time of one rk2 step (2 velocity + 2 diffusion evaluations) and one remesh."""
+MESH_TOLERANCES = (1e-4, 1e-6)
+
+
+def lattice_set(n, overlap=1.5, displacement=0.0, seed=0):
+    """About n blobs on the unit square's lattice, sigma = overlap h, random circulations,
+    displaced off the nodes by uniform offsets of up to `displacement` h per axis."""
+    side = max(2, int(round(math.sqrt(n))))
+    h = 1.0 / side
+    i, j = np.meshgrid(np.arange(side), np.arange(side), indexing="ij")
+    p = np.column_stack((i.ravel(), j.ravel())) * h
+    rng = np.random.default_rng(seed)
+    if displacement:
+        p = p + rng.uniform(-displacement, displacement, p.shape) * h
+    return p, rng.normal(size=p.shape[0]) * h * h, np.full(p.shape[0], overlap * h), h
+
+
+def mesh_rows(quick, sizes=None):
+    """mesh (on the lattice and displaced by up to 0.25 h), fmm and bare pyfmmlib on the
+    same blob sets, sigma = 1.5 h; the direct sum where it takes under a minute; errors
+    against the direct sum on 400 sampled targets."""
+    if sizes is None:
+        sizes = (1000, 10_000, 100_000) if quick else \
+            (1000, 4000, 16_000, 64_000, 250_000, 1_000_000, 4_000_000)
+    rows = []
+    rng = np.random.default_rng(3)
+
+    def record(method, n, placement, seconds, repeats, tolerance="", error="", bare=None):
+        rows.append({"method": method, "n": n, "placement": placement, "tolerance": tolerance,
+                     "seconds": seconds, "repeats": repeats, "relative_error": error,
+                     "over_bare_pyfmmlib": "" if bare is None else seconds / bare,
+                     "peak_memory_mib": peak_memory_mib()})
+        log.info("%-14s N=%8d %-9s tol=%-6s %.4g s", method, n, placement, tolerance, seconds)
+
+    for size in sizes:
+        for placement, displacement in (("lattice", 0.0), ("displaced", 0.25)):
+            p, g, s, h = lattice_set(size, displacement=displacement)
+            n = len(g)
+            repeats = 3 if n <= 250_000 else 1
+            sample = rng.choice(n, size=min(n, 400), replace=False)
+            exact = biot_savart.velocity(p, g, s, p[sample], method="direct")
+            scale = np.abs(exact).max()
+
+            def error(u):
+                return float(np.abs(u[sample] - exact).max() / scale)
+
+            bare = median_time(lambda: biot_savart.point_vortex_fmm(p, g, None, 1e-6), repeats)
+            record("pyfmmlib_bare", n, placement, bare, repeats, 1e-6, bare=bare)
+            for tol in MESH_TOLERANCES:
+                run = lambda: biot_savart.velocity(p, g, s, method="mesh", spacing=h,  # noqa
+                                                   tolerance=tol)
+                u = run()
+                record("mesh", n, placement, median_time(run, repeats), repeats, tol, error(u),
+                       bare)
+                run = lambda: biot_savart.velocity(p, g, s, method="fmm", tolerance=tol)  # noqa
+                u = run()
+                record("fmm", n, placement, median_time(run, repeats), repeats, tol, error(u),
+                       bare)
+            if n <= 64_000:
+                run = lambda: biot_savart.velocity(p, g, s, method="direct")  # noqa
+                record("direct", n, placement, median_time(run, repeats), repeats, bare=bare)
+    return rows
+
+
+def mesh_report(rows) -> str:
+    lines = ["| method | N | placement | tolerance | median s | / bare pyfmmlib | relative "
+             "error | peak MiB |", "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        err = f"{float(r['relative_error']):.1e}" if r["relative_error"] not in ("", None) else ""
+        ratio = f"{float(r['over_bare_pyfmmlib']):.3f}" if r["over_bare_pyfmmlib"] != "" else ""
+        lines.append(f"| {r['method']} | {r['n']} | {r['placement']} | {r['tolerance']} | "
+                     f"{float(r['seconds']):.4g} | {ratio} | {err} | "
+                     f"{float(r['peak_memory_mib']):.0f} |")
+    return "\n".join(lines) + "\n"
+
+
+def plot_mesh(out: Path):
+    """bench_mesh.png from mesh.csv: seconds against N per method, placement, tolerance."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = read_rows(out / "mesh.csv")
+    fig, ax = plt.subplots(figsize=(7, 5))
+    series = {}
+    for r in rows:
+        label = f"{r['method']} {r['placement']}"
+        if r["tolerance"] != "" and r["method"] != "pyfmmlib_bare":
+            label += f" tol {float(r['tolerance']):g}"
+        series.setdefault(label, []).append((int(r["n"]), float(r["seconds"])))
+    for label, points in sorted(series.items()):
+        n, t = zip(*sorted(points))
+        ax.loglog(n, t, "o-" if label.startswith("mesh") else ".--", label=label)
+    ax.set_xlabel("N blobs")
+    ax.set_ylabel("seconds per velocity evaluation (median)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "bench_mesh.png", dpi=110)
+    plt.close(fig)
+
+
+def step_rows(quick, spacings=None):
+    """Wall time of one rk2 step (two velocity and two pse evaluations, the velocity by
+    "auto" at tolerance 1e-6) and one remesh, Lamb-Oseen blobs from 10^4 to 4 x 10^6."""
     from . import scene as sc
     from .simulation import Simulation
 
-    spacings = (0.04, 0.02) if quick else (0.04, 0.02, 0.01, 0.005)
+    if spacings is None:
+        spacings = (0.04, 0.02) if quick else (0.02, 0.01, 0.005, 0.0025, 0.00125)
     rows = []
     for h in spacings:
+        dt = min(0.01, 0.8 * h * h / 0.01)  # below the pse / rk2 limit: no sub-steps
         scene = sc.from_dict({
             "name": "bench", "flow": {"viscosity": 0.01},
             "vortices": [{"type": "lamb_oseen", "circulation": 1.0}],
             "discretization": {"spacing": h, "threshold": 1e-8},
-            "time": {"start": 1.0, "end": 1.0 + 3 * 0.01, "dt": 0.01},
+            "diffusion": {"scheme": "pse"}, "velocity": {"tolerance": 1e-6},
+            "time": {"start": 1.0, "end": 1.0 + 3 * dt, "dt": dt},
             "remesh": {"every": 1}})
         sim = Simulation(scene)
         sim.advance()  # compile and warm the caches
@@ -144,13 +250,15 @@ def step_rows(quick):
         t0 = time.perf_counter()
         sim.advance()
         total = time.perf_counter() - t0
-        rows.append({"n": len(sim.blobs), "spacing": h,
-                     "method": biot_savart.choose_method("auto", len(sim.blobs),
-                                                         scene.velocity.tolerance),
+        b = sim.blobs
+        rows.append({"n": len(b), "spacing": h,
+                     "method": biot_savart.choose_method("auto", len(b),
+                                                         scene.velocity.tolerance, h,
+                                                         b.core_radius, b.positions),
                      "step_seconds": total, "velocity_seconds": sim.timers["velocity"],
                      "diffusion_seconds": sim.timers["diffusion"],
                      "remesh_seconds": sim.timers["remesh"], "peak_memory_mib": peak_memory_mib()})
-        log.info("step at N=%d: %.3g s", len(sim.blobs), total)
+        log.info("step at N=%d: %.3g s", len(b), total)
     return rows
 
 
@@ -243,13 +351,22 @@ def plot(out: Path):
     plt.close(fig)
 
 
-def run(out: Path, quick=False) -> str:
+def run(out: Path, quick=False, only=None) -> str:
+    """Every benchmark, or `only` "velocity" (the methods and full steps) or "mesh"."""
     out.mkdir(parents=True, exist_ok=True)
-    rows = velocity_rows(quick)
-    write_rows(out / "bench.csv", rows)
-    steps = step_rows(quick)
-    write_rows(out / "steps.csv", steps)
-    text = report(rows, steps)
+    parts = []
+    if only in (None, "velocity"):
+        rows = velocity_rows(quick)
+        write_rows(out / "bench.csv", rows)
+        steps = step_rows(quick)
+        write_rows(out / "steps.csv", steps)
+        parts.append(report(rows, steps))
+        plot(out)
+    if only in (None, "mesh"):
+        rows = mesh_rows(quick)
+        write_rows(out / "mesh.csv", rows)
+        plot_mesh(out)
+        parts.append(mesh_report(rows))
+    text = "\n".join(parts)
     (out / "bench.md").write_text(text)
-    plot(out)
     return text

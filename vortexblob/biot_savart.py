@@ -28,9 +28,14 @@ METHODS = ("direct", "fmm", "mesh", "auto")
 AUTO_CROSSOVER = {1: 20_000, 2: 20_000, 3: 28_000, 4: 48_000, 5: 48_000}
 
 #: Blob counts above which, and tolerances from which, "auto" takes the lattice method
-#: when the spacing is known (measured by `vortexblob bench`, 2 cores).
-MESH_CROSSOVER = 10**12
-MESH_TOLERANCE = 1e-10
+#: when the spacing is known: measured on Lamb-Oseen lattices displaced by up to 0.3 h
+#: (2 cores), the mesh at 1e-8 takes 0.0174 s at N = 5,689 against the direct sum's 0.0160,
+#: 0.038 s against 0.056 at 11,157 and 0.131 against 0.730 at 44,573 (the FMM 0.384).
+MESH_CROSSOVER = 8000
+MESH_TOLERANCE = 1e-8
+#: ... and where its lattice holds at most this many nodes per blob (a sparse, far-flung
+#: blob set would need a huge lattice).
+MESH_FILL = 16
 
 #: pyfmmlib's precision levels iprec and the relative accuracy each asks for.
 FMM_LEVELS = ((1, 0.5e-3), (2, 0.5e-6), (3, 0.5e-9), (4, 0.5e-12), (5, 0.5e-15))
@@ -224,13 +229,14 @@ def velocity_fmm(positions, gamma, sigma, targets, tolerance):
     return np.column_stack((u, v))
 
 
-def choose_method(method, n_sources, tolerance=1e-8, spacing=None, sigma=None):
+def choose_method(method, n_sources, tolerance=1e-8, spacing=None, sigma=None, positions=None):
     """The method `auto` stands for at this blob count and tolerance (and, where the
     lattice spacing is known and the cores are one, whether the mesh is faster)."""
     if method != "auto":
         return method
     if spacing is not None and sigma is not None and n_sources > MESH_CROSSOVER \
-            and tolerance >= MESH_TOLERANCE and np.ptp(sigma) <= 1e-12 * sigma[0]:
+            and tolerance >= MESH_TOLERANCE and np.ptp(sigma) <= 1e-12 * sigma[0] \
+            and mesh.lattice_nodes(positions, spacing) <= MESH_FILL * n_sources:
         return "mesh"
     return "fmm" if n_sources > AUTO_CROSSOVER[fmm_level(tolerance)] else "direct"
 
@@ -294,7 +300,7 @@ def velocity(positions, circulation, core_radius, targets=None, method="auto", t
         raise ValueError(f"targets must have shape (M, 2), got {targets.shape}")
     gamma = np.ascontiguousarray(np.broadcast_to(np.asarray(circulation, np.float64), (n,)))
     sigma = np.ascontiguousarray(np.broadcast_to(np.asarray(core_radius, np.float64), (n,)))
-    chosen = choose_method(method, n, tolerance, spacing, sigma)
+    chosen = choose_method(method, n, tolerance, spacing, sigma, positions)
     if chosen != "direct" and not 0.0 < tolerance < 1.0:
         raise ValueError(f"tolerance must be in (0, 1), got {tolerance}")
     if chosen == "mesh":

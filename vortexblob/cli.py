@@ -36,6 +36,8 @@ def _parser():
     bench = sub.add_parser("bench", help="time the velocity methods and a full step against N")
     bench.add_argument("--quick", action="store_true", help="small sizes only (about a minute)")
     bench.add_argument("--out", default="runs/bench", help="output folder (default runs/bench)")
+    bench.add_argument("--only", choices=("velocity", "mesh"),
+                       help="one benchmark: the methods and full steps, or the lattice method")
     plot = sub.add_parser("plot", help="redraw every figure of a run from its stored files")
     plot.add_argument("run_dir", help="a run's output folder (finished or interrupted)")
     paper = sub.add_parser("paper1d", help="the paper's 1D studies: tables, figures, REPORT.md")
@@ -92,7 +94,7 @@ def cmd_study(args):
 def cmd_bench(args):
     from . import bench
 
-    print(bench.run(Path(args.out), quick=args.quick))
+    print(bench.run(Path(args.out), quick=args.quick, only=args.only))
     print(f"wrote {args.out}")
     return EXIT_OK
 

@@ -7,12 +7,22 @@ Using Particles, 1988, ch. 6). The kernel's transform is computed once per (padd
 shape, spacing, core) and kept.
 
 Blobs off the nodes (Runge-Kutta stages, steps between remeshes) and targets anywhere
-split the kernel, K_sigma = K_f + (K_sigma - K_f), with K_f of a wider core sigma_f:
-the smooth part goes through the lattice (circulations scattered with a remeshing
-kernel, convolved, the velocity interpolated back with the same kernel), the
-short-range remainder is summed over cell-list neighbours within
-r = sigma_f sqrt(2 ln(1 / tolerance)). sigma_f / h is chosen from the tolerance by
-the table SPLIT (measured by scripts/mesh_accuracy.py).
+split the kernel, K_sigma = K_f + (K_sigma - K_f), with K_f of a wider core sigma_f;
+the short-range remainder is summed over cell-list neighbours within
+r = sigma_f sqrt(2 ln(1 / tolerance)), and the smooth part goes through the lattice in
+one of two ways:
+
+- "gaussian" (the default): K_f = G_tau * K_s * G_tau with Gaussians G_tau and
+  sigma_f^2 = 2 tau^2 + s^2, tau = s. The circulations are spread onto the nodes with
+  G_tau, convolved with K_s on the lattice, and the result gathered back with G_tau:
+  every step is a trapezoid rule on a smooth integrand, whose error falls like
+  exp(-(2 pi / h)^2 sigma_f^2 / 12) (Gaussian gridding, as in the non-uniform FFT of
+  Greengard & Lee, SIAM Review 46 (2004) 443-454);
+- "lambda42" or "m4p": scattered and gathered with the remeshing kernel, an error that
+  falls only like (h / sigma_f)^4 or ^2.
+
+sigma_f / h is chosen from the tolerance by the tables SPLIT (measured by
+scripts/mesh_accuracy.py).
 """
 
 from __future__ import annotations
@@ -29,27 +39,50 @@ from .fastexp import one_minus_exp
 
 TWO_PI = 2.0 * math.pi
 
-#: (tolerance, sigma_f / h): for each tolerance the smallest sigma_f whose measured
-#: relative error max |u - u_direct| / max |u_direct| is at most half the tolerance, blobs
-#: of sigma = h displaced by up to 0.5 h, Lambda_4,2 interpolation (measured by
-#: scripts/mesh_accuracy.py: 4.4e-5 at 2 h, 6.0e-6 at 3 h, 4.5e-7 at 5 h, 5.9e-8 at 8 h).
-SPLIT = ((1e-4, 2.0), (1e-5, 3.0), (1e-6, 5.0), (1e-7, 8.0))
-#: Off the lattice the split reaches no smaller tolerance than this.
-FINEST = SPLIT[-1][0]
+#: (tolerance, sigma_f / h) per interpolation: for each tolerance the smallest tested
+#: sigma_f whose measured relative error max |u - u_direct| / max |u_direct| is at most
+#: half the tolerance (blobs of sigma = h displaced by up to 0.5 h;
+#: scripts/mesh_accuracy.py).
+SPLIT = {
+    "gaussian": ((1e-3, 1.25), (1e-4, 1.5), (1e-6, 1.75), (1e-8, 2.0), (1e-10, 2.25),
+                 (1e-12, 2.5), (1e-14, 3.0)),
+    "lambda42": ((1e-4, 2.0), (1e-5, 3.0), (1e-6, 5.0)),
+}
+#: The interpolation of the smooth part.
+INTERPOLATION = "gaussian"
+#: The Gaussian spread is cut where it falls below this fraction of the tolerance.
+SPREAD_CUT = 0.1
+#: The remainder's cell lists have cells of this fraction of its reach (fewer candidates).
+CELL_FRACTION = 0.5
 #: Positions within this many spacings of a node count as on the lattice.
 ON_LATTICE = 1e-9
-#: The interpolation kernel of the smooth part.
-INTERPOLATION = "lambda42"
 
 
-def split_core(tolerance: float) -> float:
+def finest(interpolation=INTERPOLATION) -> float:
+    """The smallest tolerance the split reaches off the lattice with `interpolation`."""
+    return SPLIT[interpolation][-1][0]
+
+
+def split_core(tolerance: float, interpolation=INTERPOLATION) -> float:
     """sigma_f / h for `tolerance` (the SPLIT row at or below it)."""
-    for tol, ratio in SPLIT:
+    for tol, ratio in SPLIT[interpolation]:
         if tolerance >= tol:
             return ratio
-    raise ValueError(f"velocity method 'mesh' reaches a tolerance of {FINEST:g} off the lattice "
-                     f"(asked: {tolerance:g}); use a larger velocity.tolerance, or 'fmm' or "
-                     "'direct'")
+    raise ValueError(f"velocity method 'mesh' reaches a tolerance of {finest(interpolation):g} "
+                     f"off the lattice (asked: {tolerance:g}); use a larger "
+                     "velocity.tolerance, or 'fmm' or 'direct'")
+
+
+#: The mesh refuses a lattice of more nodes than this (a far-flung blob set).
+MAX_NODES = 64_000_000
+
+
+def lattice_nodes(points, spacing) -> float:
+    """Nodes of the lattice box around `points`."""
+    if len(points) == 0:
+        return 0.0
+    span = (np.asarray(points).max(axis=0) - np.asarray(points).min(axis=0)) / spacing + 1.0
+    return float(span.prod())
 
 
 def on_lattice(points, spacing) -> bool:
@@ -96,32 +129,95 @@ def convolve(grid, spacing, core):
 
 
 @njit(inline="always", cache=True)
+def _gauss_weights(f, i, reach, scale, out):
+    """out[k] = exp(-((i + k + 1 - reach) - f)^2 scale) for k < 2 reach."""
+    for k in range(2 * reach):
+        d = (i + k + 1 - reach) - f
+        out[k] = np.exp(-d * d * scale)
+
+
+@njit(cache=True)
+def spread(x, y, gamma, spacing, i0, j0, tau, reach, grid):
+    """grid[i - i0, j - j0] += Gamma_p h^2 G_tau(x_ij - x_p), the Gaussian G_tau of
+    standard deviation tau per axis cut at `reach` nodes; particles in order
+    (reproducible sums)."""
+    scale = 0.5 * (spacing / tau) ** 2
+    norm = spacing * spacing / (2.0 * np.pi * tau * tau)
+    wx = np.empty(2 * reach)
+    wy = np.empty(2 * reach)
+    for p in range(x.size):
+        fx = x[p] / spacing
+        fy = y[p] / spacing
+        ix = int(np.floor(fx))
+        iy = int(np.floor(fy))
+        _gauss_weights(fx, ix, reach, scale, wx)
+        _gauss_weights(fy, iy, reach, scale, wy)
+        g = gamma[p] * norm
+        for a in range(2 * reach):
+            ga = ix + a + 1 - reach - i0
+            c = g * wx[a]
+            for b in range(2 * reach):
+                grid[ga, iy + b + 1 - reach - j0] += c * wy[b]
+
+
+@njit(parallel=True, cache=True)
+def gather_gaussian(x, y, spacing, i0, j0, tau, reach, grid, out):
+    """out[p] = h^2 sum_ij G_tau(x_p - x_ij) grid[i - i0, j - j0] (nodes outside the grid
+    count as zero), one thread per point."""
+    scale = 0.5 * (spacing / tau) ** 2
+    norm = spacing * spacing / (2.0 * np.pi * tau * tau)
+    nx, ny = grid.shape
+    for p in prange(x.size):
+        wx = np.empty(2 * reach)
+        wy = np.empty(2 * reach)
+        fx = x[p] / spacing
+        fy = y[p] / spacing
+        ix = int(np.floor(fx))
+        iy = int(np.floor(fy))
+        _gauss_weights(fx, ix, reach, scale, wx)
+        _gauss_weights(fy, iy, reach, scale, wy)
+        total = 0.0
+        for a in range(2 * reach):
+            ga = ix + a + 1 - reach - i0
+            if ga < 0 or ga >= nx:
+                continue
+            row = 0.0
+            for b in range(2 * reach):
+                gb = iy + b + 1 - reach - j0
+                if 0 <= gb < ny:
+                    row += wy[b] * grid[ga, gb]
+            total += wx[a] * row
+        out[p] = total * norm
+
+
+@njit(inline="always", cache=True)
 def _remainder_block(acc, order, k0, k1, data):
-    xs, ys, gamma, half_inv_sigma2, ratio, a_max, x, y = data
+    # Branch-free, so that LLVM vectorises it: a pair at r = 0 gives 0 / 1e-300 = 0, and
+    # the candidates beyond the cut are summed too (each term is exact).
+    xs, ys, gamma, half_inv_sigma2, ratio, x, y = data
     su, sv = acc
     for k in range(k0, k1):
         j = order[k]
         dx = x - xs[j]
         dy = y - ys[j]
-        r2 = dx * dx + dy * dy
+        r2 = dx * dx + dy * dy + 1e-300
         a = r2 * half_inv_sigma2
-        if r2 > 0.0 and a * ratio <= a_max:
-            f = gamma[j] * (one_minus_exp(a) - one_minus_exp(a * ratio)) / r2
-            su -= f * dy
-            sv += f * dx
+        f = gamma[j] * (one_minus_exp(a) - one_minus_exp(a * ratio)) / r2
+        su -= f * dy
+        sv += f * dx
     return su, sv
 
 
 @njit(parallel=True, fastmath={"reassoc", "contract"}, cache=True)
 def remainder_sum(xs, ys, gamma, half_inv_sigma2, ratio, a_max, xt, yt, cells, u, v):
-    """Add sum_j Gamma_j [K_sigma - K_f](x - x_j) over the neighbours with
-    r^2 / 2 sigma_f^2 <= a_max to u, v; half_inv_sigma2 = 1 / 2 sigma^2,
-    ratio = sigma^2 / sigma_f^2."""
+    """Add sum_j Gamma_j [K_sigma - K_f](x - x_j) over the cell-list candidates within
+    r^2 / 2 sigma_f^2 <= a_max (and the rest of their cells' columns) to u, v;
+    half_inv_sigma2 = 1 / 2 sigma^2, ratio = sigma^2 / sigma_f^2."""
     inv_two_pi = 1.0 / TWO_PI
     search = np.sqrt(a_max / (half_inv_sigma2 * ratio))
     for i in prange(xt.size):
         su, sv = neighbors.gather(cells, xt[i], yt[i], search, _remainder_block, (0.0, 0.0),
-                                  (xs, ys, gamma, half_inv_sigma2, ratio, a_max, xt[i], yt[i]))
+                                  (xs, ys, gamma, half_inv_sigma2, ratio, xt[i], yt[i]))
         u[i] += su * inv_two_pi
         v[i] += sv * inv_two_pi
 
@@ -137,21 +233,55 @@ def _lattice_only(positions, gamma, spacing, core):
     return np.column_stack((u[idx[:, 0] - i0, idx[:, 1] - j0], v[idx[:, 0] - i0, idx[:, 1] - j0]))
 
 
-def split_velocity(positions, gamma, core, targets, spacing, wide, a_max, kernel=INTERPOLATION):
-    """The smooth part of core `wide` through the lattice, interpolated with `kernel`, plus
-    the remainder K_core - K_wide summed to r^2 / 2 wide^2 = a_max (module doc)."""
-    _, reach = remesh.kernel_of(kernel)
+def _smooth_polynomial(positions, gamma, targets, spacing, wide, kernel):
+    """The smooth part of core `wide`, scattered and gathered with a remeshing kernel."""
+    kid, reach = remesh.kernel_of(kernel)
     both = np.vstack((positions, targets))
     lo = np.floor(both.min(axis=0) / spacing).astype(np.int64) - reach
     hi = np.floor(both.max(axis=0) / spacing).astype(np.int64) + reach + 1
     grid = np.zeros(tuple(hi - lo + 1))
-    kid, _ = remesh.KERNELS[kernel]
     remesh.scatter(np.ascontiguousarray(positions[:, 0]), np.ascontiguousarray(positions[:, 1]),
                    gamma, spacing, int(lo[0]), int(lo[1]), kid, reach, grid)
     ug, vg = convolve(grid, spacing, wide)
-    u = remesh.interpolate(ug, lo[0], lo[1], targets, spacing, kernel)
-    v = remesh.interpolate(vg, lo[0], lo[1], targets, spacing, kernel)
-    cells = neighbors.build(positions[:, 0], positions[:, 1], wide * math.sqrt(2.0 * a_max))
+    return (remesh.interpolate(ug, lo[0], lo[1], targets, spacing, kernel),
+            remesh.interpolate(vg, lo[0], lo[1], targets, spacing, kernel))
+
+
+def _smooth_gaussian(positions, gamma, targets, spacing, wide, tolerance):
+    """The smooth part of core `wide` by Gaussian gridding (module doc): tau = s =
+    wide / sqrt(3), the Gaussians cut below SPREAD_CUT x tolerance of their peak."""
+    tau = wide / math.sqrt(3.0)
+    cut = math.sqrt(2.0 * math.log(1.0 / (SPREAD_CUT * tolerance)))
+    reach = int(math.ceil(tau * cut / spacing)) + 1
+    both = np.vstack((positions, targets))
+    lo = np.floor(both.min(axis=0) / spacing).astype(np.int64) - reach
+    hi = np.floor(both.max(axis=0) / spacing).astype(np.int64) + reach + 1
+    grid = np.zeros(tuple(hi - lo + 1))
+    spread(np.ascontiguousarray(positions[:, 0]), np.ascontiguousarray(positions[:, 1]), gamma,
+           spacing, int(lo[0]), int(lo[1]), tau, reach, grid)
+    ug, vg = convolve(grid, spacing, tau)
+    xt = np.ascontiguousarray(targets[:, 0])
+    yt = np.ascontiguousarray(targets[:, 1])
+    u = np.empty(targets.shape[0])
+    v = np.empty(targets.shape[0])
+    gather_gaussian(xt, yt, spacing, int(lo[0]), int(lo[1]), tau, reach, ug, u)
+    gather_gaussian(xt, yt, spacing, int(lo[0]), int(lo[1]), tau, reach, vg, v)
+    return u, v
+
+
+def split_velocity(positions, gamma, core, targets, spacing, wide, a_max,
+                   interpolation=INTERPOLATION):
+    """The smooth part of core `wide` through the lattice (`interpolation`: "gaussian",
+    "lambda42" or "m4p"), plus the remainder K_core - K_wide summed to
+    r^2 / 2 wide^2 = a_max (module doc); none where wide = core."""
+    if interpolation == "gaussian":
+        u, v = _smooth_gaussian(positions, gamma, targets, spacing, wide, math.exp(-a_max))
+    else:
+        u, v = _smooth_polynomial(positions, gamma, targets, spacing, wide, interpolation)
+    if wide <= core:
+        return np.column_stack((u, v))
+    cells = neighbors.build(positions[:, 0], positions[:, 1],
+                            CELL_FRACTION * wide * math.sqrt(2.0 * a_max))
     s = cells.order
     t = s if targets is positions else neighbors.build(
         targets[:, 0], targets[:, 1], cells.cell_size).order
@@ -164,7 +294,8 @@ def split_velocity(positions, gamma, core, targets, spacing, wide, a_max, kernel
 
 
 def _split(positions, gamma, core, targets, spacing, tolerance):
-    wide = max(split_core(tolerance) * spacing, 1.5 * core)
+    # a core at least as wide as the table's goes through the lattice whole
+    wide = max(split_core(tolerance) * spacing, core)
     return split_velocity(positions, gamma, core, targets, spacing, wide,
                           math.log(1.0 / tolerance))
 
@@ -179,6 +310,12 @@ def velocity(positions, gamma, sigma, targets, spacing, tolerance):
         n = positions.shape[0] if targets is None else targets.shape[0]
         return np.zeros((n, 2))
     core = float(sigma[0])
+    nodes = lattice_nodes(positions if targets is None else np.vstack((positions, targets)),
+                          spacing)
+    if nodes > MAX_NODES:
+        raise ValueError(f"velocity method 'mesh' would need a lattice of {nodes:.3g} nodes "
+                         f"(at most {MAX_NODES:.0e}): the blobs and targets are too far apart "
+                         f"for spacing {spacing:g}; use 'fmm'")
     if np.abs(sigma - core).max() > 1e-12 * core:
         raise ValueError("velocity method 'mesh' needs blobs of one core radius (these range "
                          f"from {sigma.min():.6g} to {sigma.max():.6g}); use 'fmm' or 'direct'")

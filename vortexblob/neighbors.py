@@ -5,11 +5,12 @@ contiguous in `order`, from `start[c]` to `start[c + 1]`. A target visits the ce
 that can hold a source within the search radius, in a fixed order, so every sum built
 on these lists is independent of the thread count.
 
-`gather(cells, x, y, radius, block, acc, data)` is that visit: for each cell it calls
-`acc = block(acc, order, k0, k1, data)`, where the block sums the sources
-order[k0:k1] into the accumulator tuple `acc` with whatever it needs in `data`. The
-block holds the pair arithmetic, the traversal holds the cells; numba inlines both, so
-the block's loop over a cell stays a plain loop that LLVM vectorises.
+`gather(cells, x, y, radius, block, acc, data)` is that visit: for each column of cells
+it calls `acc = block(acc, order, k0, k1, data)`, where the block sums the sources
+order[k0:k1] (the column's cells, consecutive in `order`) into the accumulator tuple
+`acc` with whatever it needs in `data`. The block holds the pair arithmetic, the
+traversal holds the cells; numba inlines both, so the block's loop stays a plain loop
+that LLVM vectorises.
 """
 
 from __future__ import annotations
@@ -104,13 +105,12 @@ def cell_range(xt, yt, radius, origin_x, origin_y, cell_size, nx, ny):
 @njit(inline="always", cache=True)
 def gather(cells, x, y, radius, block, acc, data):
     """acc after block(acc, order, k0, k1, data) over every cell that can hold a source
-    within `radius` of (x, y), cells in a fixed order (see the module doc)."""
+    within `radius` of (x, y), in a fixed order (see the module doc). The cells of one
+    column are consecutive in `order`, so each column is one call with one range."""
     order, start, x0, y0, cell_size, nx, ny = cells
     cx0, cx1, cy0, cy1 = cell_range(x, y, radius, x0, y0, cell_size, nx, ny)
     for cx in range(cx0, cx1 + 1):
-        for cy in range(cy0, cy1 + 1):
-            c = cx * ny + cy
-            acc = block(acc, order, start[c], start[c + 1], data)
+        acc = block(acc, order, start[cx * ny + cy0], start[cx * ny + cy1 + 1], data)
     return acc
 
 

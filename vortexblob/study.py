@@ -28,7 +28,8 @@ else:  # pragma: no cover
     import tomli as tomllib
 
 STATUSES = ("ok", "unstable", "refused", "failed")
-EFFECTIVE = ("scheme", "spacing", "overlap", "dt", "viscosity", "integrator", "diffusion_number")
+EFFECTIVE = ("scheme", "remesh_kernel", "spacing", "overlap", "dt", "viscosity", "integrator",
+             "diffusion_number")
 RESULTS = ("status", "error_l2", "error_linf", "circulation_drift", "angular_growth_error",
            "wall_seconds", "n_blobs", "message")
 
@@ -89,7 +90,7 @@ def run_point(case, overrides) -> dict:
     row = dict(overrides)
     scene = load_case(case, overrides)
     d, t = scene.discretization, scene.time
-    row.update(scheme=scene.scheme, spacing=d.spacing, overlap=d.overlap, dt=t.dt,
+    row.update(scheme=scene.scheme, remesh_kernel=scene.remesh.kernel, spacing=d.spacing, overlap=d.overlap, dt=t.dt,
                viscosity=scene.viscosity, integrator=t.integrator,
                diffusion_number=scene.viscosity * t.dt / d.spacing ** 2)
     threads = numba.get_num_threads()
@@ -167,6 +168,12 @@ def pareto_front(costs, errors):
     return front
 
 
+def _group(row) -> str:
+    """The legend entry of a result: its scheme, and its remeshing kernel where recorded."""
+    kernel = row.get("remesh_kernel")
+    return row["scheme"] if not kernel else f"{row['scheme']} / {kernel}"
+
+
 def plot(out: Path):
     """pareto.png, convergence.png and stability.png from out/results.csv alone."""
     import matplotlib
@@ -177,13 +184,14 @@ def plot(out: Path):
     rows = vio.read_csv(out / "results.csv")
     ok = [r for r in rows if r["status"] == "ok" and r["error_l2"] not in ("", None)]
     schemes = sorted({r["scheme"] for r in rows})
+    groups = sorted({_group(r) for r in ok})
     if ok:
         wall = np.array([_float(r["wall_seconds"]) for r in ok])
         err = np.array([_float(r["error_l2"]) for r in ok])
         fig, ax = plt.subplots(figsize=(6.5, 4.5))
-        for scheme in schemes:
-            sel = [k for k, r in enumerate(ok) if r["scheme"] == scheme]
-            ax.loglog(wall[sel], err[sel], "o", label=scheme)
+        for group in groups:
+            sel = [k for k, r in enumerate(ok) if _group(r) == group]
+            ax.loglog(wall[sel], err[sel], "o", label=group)
         front = pareto_front(wall, err)
         ax.loglog(wall[front], err[front], "k-", lw=1, label="Pareto front")
         ax.set_xlabel("wall seconds")
@@ -193,11 +201,11 @@ def plot(out: Path):
         fig.savefig(out / "pareto.png", dpi=110)
         plt.close(fig)
         fig, ax = plt.subplots(figsize=(6.5, 4.5))
-        for scheme in schemes:
-            sel = [r for r in ok if r["scheme"] == scheme]
+        for group in groups:
+            sel = [r for r in ok if _group(r) == group]
             h = np.array([_float(r["spacing"]) for r in sel])
             e = np.array([_float(r["error_l2"]) for r in sel])
-            label = scheme
+            label = group
             if np.unique(h).size >= 2:
                 label += f" (order {np.polyfit(np.log(h), np.log(e), 1)[0]:.2f})"
             ax.loglog(h, e, "o-", label=label)

@@ -36,3 +36,22 @@ def test_report_and_plot_read_only_the_stored_rows(tmp_path):
     assert "direct is 10.0x the math.exp loop" in text
     bench.plot(tmp_path)
     assert (tmp_path / "bench_velocity.png").stat().st_size > 0
+
+
+def test_mesh_rows_report_and_plot(tmp_path, monkeypatch):
+    """The mesh benchmark on small sets: every row has a time, the mesh errors stay within
+    their tolerances, and the report and figure come from mesh.csv alone."""
+    monkeypatch.setattr(bench, "peak_memory_mib", lambda: 1.0)
+    rows = bench.mesh_rows(quick=True, sizes=(1000, 10_000))
+    assert {r["method"] for r in rows} == {"pyfmmlib_bare", "mesh", "fmm", "direct"}
+    for r in rows:
+        assert r["seconds"] > 0
+        if r["method"] == "mesh":
+            assert r["relative_error"] < r["tolerance"]
+            if r["placement"] == "lattice":
+                assert r["relative_error"] < 1e-12
+    bench.write_rows(tmp_path / "mesh.csv", rows)
+    text = bench.mesh_report(bench.read_rows(tmp_path / "mesh.csv"))
+    assert text.count("| mesh |") == 8
+    bench.plot_mesh(tmp_path)
+    assert (tmp_path / "bench_mesh.png").stat().st_size > 0

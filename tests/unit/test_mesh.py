@@ -31,7 +31,7 @@ def test_on_the_lattice_the_convolution_is_the_direct_sum_to_round_off():
     assert relative(u, ref) < 1e-12
 
 
-@pytest.mark.parametrize("tolerance", [1e-4, 1e-5, 1e-6])
+@pytest.mark.parametrize("tolerance", [1e-3, 1e-4, 1e-6, 1e-8, 1e-10, 1e-12])
 def test_off_the_lattice_the_split_meets_the_tolerance(rng, tolerance):
     h = 0.02
     p, g, s = patches(60, h)
@@ -51,8 +51,19 @@ def test_mesh_refuses_what_it_cannot_do():
     with pytest.raises(ValueError, match="one core radius"):
         biot_savart.velocity(p, g, s * np.linspace(1.0, 1.1, s.size), method="mesh", spacing=h)
     with pytest.raises(ValueError, match="reaches a tolerance"):
-        biot_savart.velocity(p + 0.1 * h, g, s, method="mesh", spacing=h, tolerance=1e-9)
+        biot_savart.velocity(p + 0.1 * h, g, s, method="mesh", spacing=h, tolerance=1e-15)
     assert biot_savart.velocity(p[:0], g[:0], s[:0], method="mesh", spacing=h).shape == (0, 2)
+
+
+def test_the_polynomial_interpolation_meets_its_own_table(rng):
+    h = 0.02
+    p, g, s = patches(60, h)
+    moved = p + rng.uniform(-0.5, 0.5, p.shape) * h
+    ref = biot_savart.velocity(moved, g, s, method="direct")
+    for tolerance, ratio in mesh.SPLIT["lambda42"]:
+        u = mesh.split_velocity(moved, g, h, moved, h, ratio * h, np.log(1.0 / tolerance),
+                                "lambda42")
+        assert relative(u, ref) < tolerance
 
 
 def test_the_kernel_transform_is_kept_per_shape():

@@ -73,3 +73,26 @@ def test_time_order_of_every_integrator(name, steps):
     from vortexblob import integrators
 
     assert order == pytest.approx(integrators.get(name).order, abs=0.2)
+
+
+@pytest.mark.slow
+def test_sph_stays_second_order_with_lambda42():
+    """The paper's scheme multiplies each mode's decay rate by exp(-sigma^2 q^2 / 2): an
+    O(sigma^2) error of the scheme itself, which no remeshing kernel removes (order 2.04
+    with Lambda_4,2 at h = 0.05, 0.04, 0.03)."""
+    from tests.helpers import ORDER_CASE
+
+    order, _ = fitted_order("sph", [0.05, 0.04, 0.03], **dict(ORDER_CASE, kernel="lambda42"))
+    assert order == pytest.approx(2.0, abs=0.3)
+
+
+@pytest.mark.slow
+def test_the_accurate_case_reaches_its_error():
+    """cases/lamb_oseen_accurate.toml: pse4, rk4, Lambda_4,2 every 2 steps, h = 0.015,
+    the mesh velocity at 1e-4 (measured 9.4e-6)."""
+    import vortexblob as vb
+    from tests.helpers import CASES
+
+    summary = vb.run_case(CASES / "lamb_oseen_accurate.toml")
+    assert summary["error"]["l2"] < 1e-5
+    assert summary["invariants"]["circulation"]["relative_error"] < 1e-10

@@ -50,3 +50,14 @@ def test_pse_limit_is_measured(scheme):
     rk2 = integrators.get("rk2")
     predicted = s.limit(rk2)
     assert stability.measured_limit(s, 1.0, rk2) == pytest.approx(predicted, rel=0.02)
+
+
+@pytest.mark.slow
+def test_pse4_with_lambda42_remeshing_keeps_its_fourth_order():
+    """Remeshed every 2 steps, pse4 converges at 3.77 with Lambda_4,2 and 1.88 with M4'
+    (h = 0.05, 0.04, 0.03): the second-order remeshing kernel was its floor."""
+    case = dict(LAMB_OSEEN, kernel="lambda42")
+    order, _ = fitted_order("pse4", [0.05, 0.04, 0.03], **case)
+    assert order >= 3.5
+    order_m4p, _ = fitted_order("pse4", [0.05, 0.04, 0.03], **dict(LAMB_OSEEN, kernel="m4p"))
+    assert order_m4p < 2.5
