@@ -8,21 +8,16 @@ errors against the direct sum at 2000 sampled blobs; medians of 3 (1 for the slo
 """
 
 import argparse
-import time
 
 import numpy as np
 
 from vortexblob import biot_savart
+from vortexblob.bench import median_time
 
 
 def median(fn, repeats=3):
-    fn()
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return float(np.median(times))
+    fn()  # compile and warm the caches
+    return median_time(fn, repeats)
 
 
 def main():

@@ -201,28 +201,32 @@ def mesh_report(rows) -> str:
 
 def plot_mesh(out: Path):
     """bench_mesh.png from mesh.csv: seconds against N per method, placement, tolerance."""
+    series = {}
+    for r in read_rows(out / "mesh.csv"):
+        label = f"{r['method']} {r['placement']}"
+        if r["tolerance"] != "" and r["method"] != "pyfmmlib_bare":
+            label += f" tol {float(r['tolerance']):g}"
+        series.setdefault(label, []).append((int(r["n"]), float(r["seconds"])))
+    _loglog(series, out / "bench_mesh.png", lambda label: label.startswith("mesh"))
+
+
+def _loglog(series, path, solid):
+    """Seconds against N, one line per series label; `solid(label)` picks the solid lines."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    rows = read_rows(out / "mesh.csv")
     fig, ax = plt.subplots(figsize=(7, 5))
-    series = {}
-    for r in rows:
-        label = f"{r['method']} {r['placement']}"
-        if r["tolerance"] != "" and r["method"] != "pyfmmlib_bare":
-            label += f" tol {float(r['tolerance']):g}"
-        series.setdefault(label, []).append((int(r["n"]), float(r["seconds"])))
     for label, points in sorted(series.items()):
         n, t = zip(*sorted(points))
-        ax.loglog(n, t, "o-" if label.startswith("mesh") else ".--", label=label)
+        ax.loglog(n, t, "o-" if solid(label) else ".--", label=label)
     ax.set_xlabel("N blobs")
     ax.set_ylabel("seconds per velocity evaluation (median)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(out / "bench_mesh.png", dpi=110)
+    fig.savefig(path, dpi=110)
     plt.close(fig)
 
 
@@ -327,28 +331,12 @@ def report(rows, steps) -> str:
 
 def plot(out: Path):
     """bench_velocity.png from bench.csv."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    rows = read_rows(out / "bench.csv")
-    fig, ax = plt.subplots(figsize=(7, 5))
     series = {}
-    for r in rows:
+    for r in read_rows(out / "bench.csv"):
         label = r["method"] if r["tolerance"] == "" else f"{r['method']} tol {float(r['tolerance']):g}"
         series.setdefault(label, []).append((int(r["n"]), float(r["seconds"])))
-    for label, points in sorted(series.items()):
-        n, t = zip(*sorted(points))
-        ax.loglog(n, t, "o-" if label.startswith("fmm") or label == "direct" else ".--",
-                  label=label)
-    ax.set_xlabel("N blobs")
-    ax.set_ylabel("seconds per velocity evaluation (median)")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out / "bench_velocity.png", dpi=110)
-    plt.close(fig)
+    _loglog(series, out / "bench_velocity.png",
+            lambda label: label.startswith("fmm") or label == "direct")
 
 
 def run(out: Path, quick=False, only=None) -> str:

@@ -104,3 +104,27 @@ def _one_minus_exp_of(a):
     if a == types.float32:
         return lambda a: one_minus_exp32(a)
     return lambda a: one_minus_exp(a)
+
+
+@njit(inline="always", cache=True)
+def exp_neg(a):
+    """exp(-a) for a >= 0, to a few ulp, in arithmetic that LLVM vectorises: the same
+    reduction as `one_minus_exp`, exp(-a) = 2^-k (1 - (1 - e^-r)); a is clamped at 700."""
+    a = min(a, 700.0)
+    k = math.floor(a * INV_LN2 + 0.5)
+    r = (a - k * LN2_HI) - k * LN2_LO
+    q = C13
+    q = q * r + C12
+    q = q * r + C11
+    q = q * r + C10
+    q = q * r + C9
+    q = q * r + C8
+    q = q * r + C7
+    q = q * r + C6
+    q = q * r + C5
+    q = q * r + C4
+    q = q * r + C3
+    q = q * r + C2
+    q = q * r + C1
+    q = q * r
+    return _as_float64((1023 - np.int64(k)) << 52) * (1.0 - q)

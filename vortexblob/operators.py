@@ -17,6 +17,7 @@ from numba import njit, prange
 
 from . import kernels as _kernels
 from . import neighbors
+from .fastexp import exp_neg
 from .kernels import DEFAULT_CUTOFF, evaluate
 
 PAIR_LENGTHS = {"j": 0, "i": 1, "mean": 2}
@@ -97,6 +98,37 @@ def _field_block(acc, order, k0, k1, data):
         value += w * strength[j]
         lap_sum += lap * strength[j]
     return value, lap_sum
+
+
+@njit(inline="always", cache=True)
+def _gaussian_field_block(acc, order, k0, k1, data):
+    # The Gaussian of Eq. 59 in 2D, branch-free (a select for the cut, exp by fastexp).
+    xs, ys, strength, half_inv2, a_max, x, y = data
+    value, lap_sum = acc
+    for k in range(k0, k1):
+        j = order[k]
+        dx = x - xs[j]
+        dy = y - ys[j]
+        a = (dx * dx + dy * dy) * half_inv2[j]
+        w = strength[j] * half_inv2[j] * (1.0 / np.pi) * exp_neg(a)
+        w = w if a < a_max else 0.0
+        value += w
+        lap_sum += w * (4.0 * a - 4.0) * half_inv2[j]
+    return value, lap_sum
+
+
+@njit(parallel=True, fastmath={"reassoc", "contract"}, cache=True)
+def gaussian_field_sums(xt, yt, xs, ys, strength, half_inv2, a_max, cells, out):
+    """field_sums for the Gaussian kernel in 2D: w = exp(-r^2 / 2 l^2) / (2 pi l^2),
+    lap w = w (r^2 / l^2 - 2) / l^2, half_inv2 = 1 / 2 l^2, within r^2 / 2 l^2 < a_max."""
+    hmin = np.inf
+    for j in range(xs.size):
+        hmin = min(hmin, half_inv2[j])
+    search = np.sqrt(a_max / hmin)
+    for i in prange(xt.size):
+        out[0, i], out[1, i] = neighbors.gather(
+            cells, xt[i], yt[i], search, _gaussian_field_block, (0.0, 0.0),
+            (xs, ys, strength, half_inv2, a_max, xt[i], yt[i]))
 
 
 @njit(parallel=True, cache=True)
@@ -212,21 +244,23 @@ def pse_kernel(q2, order):
 
 @njit(inline="always", cache=True)
 def _exchange_block(total, order, k0, k1, data):
+    # Branch-free (a select for the cut, exp by fastexp), so that LLVM vectorises it; the
+    # term j = i vanishes by itself (omega_i - omega_i = 0).
     x, y, omega, volume, sigma, order_pse, reach, i = data
+    fourth = 1.0 if order_pse == 4 else 0.0
     for k in range(k0, k1):
         j = order[k]
-        eps = np.sqrt(2.0) * 0.5 * (sigma[i] + sigma[j])
+        eps2 = 0.5 * (sigma[i] + sigma[j]) ** 2
         dx = x[i] - x[j]
         dy = y[i] - y[j]
-        q2 = (dx * dx + dy * dy) / (eps * eps)
-        if j == i or q2 >= reach * reach:
-            continue
-        total += ((omega[j] - omega[i]) * volume[j] * pse_kernel(q2, order_pse)
-                  / (eps * eps * eps * eps))
+        q2 = (dx * dx + dy * dy) / eps2
+        eta = (4.0 / np.pi) * exp_neg(q2) * (1.0 + fourth * (2.0 - q2))
+        term = (omega[j] - omega[i]) * volume[j] * eta / (eps2 * eps2)
+        total += term if q2 < reach * reach else 0.0
     return total
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, fastmath={"reassoc", "contract"}, cache=True)
 def exchange_sums(x, y, omega, volume, sigma, order, reach, cells, out):
     """out_i = sum_j (omega_j - omega_i) V_j eta_eps(x_i - x_j) / eps^2 with
     eta_eps(x) = eta(x / eps) / eps^2: the PSE Laplacian (Degond & Mas-Gallic 1989),
@@ -381,7 +415,11 @@ def blob_field(targets, positions, strength, length, kernel=None, cutoff=DEFAULT
         return out[0], out[1]
     reach = kernel.radius(cutoff)
     cells = neighbors.build(xs, ys, reach * float(length.max()))
-    k = cells.order  # the sources in cell order: contiguous, the same sums
-    field_sums(xt, yt, xs[k], ys[k], strength[k], length[k], kernel.kernel_id, dim,
-               *kernel.params(dim), reach, neighbors.in_cell_order(cells), out)
+    k = cells.order  # the sources in cell order: contiguous memory
+    if kernel.kernel_id == _kernels.GAUSSIAN and dim == 2:
+        gaussian_field_sums(xt, yt, xs[k], ys[k], strength[k], 0.5 / length[k] ** 2,
+                            0.5 * reach * reach, neighbors.in_cell_order(cells), out)
+    else:
+        field_sums(xt, yt, xs[k], ys[k], strength[k], length[k], kernel.kernel_id, dim,
+                   *kernel.params(dim), reach, neighbors.in_cell_order(cells), out)
     return out[0], out[1]
