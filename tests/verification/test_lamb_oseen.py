@@ -95,4 +95,5 @@ def test_the_accurate_case_reaches_its_error():
 
     summary = vb.run_case(CASES / "lamb_oseen_accurate.toml")
     assert summary["error"]["l2"] < 1e-5
-    assert summary["invariants"]["circulation"]["relative_error"] < 1e-10
+    # population control at threshold 1e-7 drops 7.6e-8 of the circulation
+    assert summary["invariants"]["circulation"]["relative_error"] < 1e-6
