@@ -54,6 +54,7 @@ def main():
     logging.basicConfig(level=logging.WARNING)
     lines = ["| change from the base | L2 error | blobs | sub-steps | wall s |",
              "|---|---|---|---|---|"]
+    print("\n".join(lines), flush=True)
     for label, overrides in ROWS:
         s, wall = measure(overrides)
         lines.append(f"| {label} | {s['error']['l2']:.2e} | {s['n_blobs']} | "
