@@ -230,9 +230,9 @@ def _loglog(series, path, solid):
     plt.close(fig)
 
 
-def step_rows(quick, spacings=None):
+def step_rows(quick, spacings=None, tolerance=1e-6):
     """Wall time of one rk2 step (two velocity and two pse evaluations, the velocity by
-    "auto" at tolerance 1e-6) and one remesh, Lamb-Oseen blobs from 10^4 to 4 x 10^6."""
+    "auto" at `tolerance`) and one remesh, Lamb-Oseen blobs from 10^4 to 4 x 10^6."""
     from . import scene as sc
     from .simulation import Simulation
 
@@ -245,7 +245,7 @@ def step_rows(quick, spacings=None):
             "name": "bench", "flow": {"viscosity": 0.01},
             "vortices": [{"type": "lamb_oseen", "circulation": 1.0}],
             "discretization": {"spacing": h, "threshold": 1e-8},
-            "diffusion": {"scheme": "pse"}, "velocity": {"tolerance": 1e-6},
+            "diffusion": {"scheme": "pse"}, "velocity": {"tolerance": tolerance},
             "time": {"start": 1.0, "end": 1.0 + 3 * dt, "dt": dt},
             "remesh": {"every": 1}})
         sim = Simulation(scene)
@@ -255,7 +255,7 @@ def step_rows(quick, spacings=None):
         sim.advance()
         total = time.perf_counter() - t0
         b = sim.blobs
-        rows.append({"n": len(b), "spacing": h,
+        rows.append({"n": len(b), "spacing": h, "tolerance": tolerance,
                      "method": biot_savart.choose_method("auto", len(b),
                                                          scene.velocity.tolerance, h,
                                                          b.core_radius, b.positions),
