@@ -110,3 +110,21 @@ def test_c1_method_runs_through_the_study():
     d1, _ = derivatives.on_mesh(m, x, dx, L)
     e1, _ = derivatives.exact(x, L)
     assert derivatives.errors(d1, e1)[0] < 0.05
+
+
+def test_the_report_states_only_what_the_errors_say():
+    """REPORT.md's comparison sentence comes from the error rows: a synthetic table where
+    SPH1 beats SPH0 in one place and MPS fails the regular mesh."""
+    from vortexblob.oned import report
+
+    err = {}
+    for m, base in (("SPH0", 0.01), ("SPH1", 0.1), ("MPS", 0.02)):
+        for k, g in enumerate(("regular", "algebraic", "sinusoidal")):
+            err[(m, g)] = {"grad_l2": base * (1 + k), "lap_l2": base * (1 + k)}
+    err[("SPH1", "algebraic")]["lap_l2"] = 0.001
+    err[("MPS", "regular")]["lap_l2"] = 0.5
+    text = report.comparison_facts(err, 0.05)
+    assert "on the regular mesh SPH0 is within 5% in both derivatives, MPS and SPH1 not" in text
+    assert "SPH1 beats SPH0 only in the Laplacian on the algebraic mesh" in text
+    assert "the smallest gradient error is SPH0's on the algebraic and sinusoidal meshes" in text
+    assert "the hardest mesh for the Laplacian is the regular one for MPS and the sinusoidal one for SPH0 and SPH1" in text

@@ -71,6 +71,55 @@ def exact_curves(results):
     return curves
 
 
+def _names(items):
+    items = list(items)
+    if not items:
+        return "none"
+    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
+
+
+def comparison_facts(err, good) -> str:
+    """The comparisons of Tables 4-5 as one sentence, every clause from `err`
+    ({(method, mesh): row with grad_l2 and lap_l2}, the extended rows) and the rating
+    threshold `good`: which methods are accurate on the regular mesh, which method has
+    the smallest error on each irregular mesh, where SPH1 / SPH2 beat SPH0, and which
+    mesh is each method's hardest."""
+    methods = sorted({m for m, _ in err})
+    mesh_names = [g for g in derivatives.TABLE_MESHES if any((m, g) in err for m in methods)]
+    quantities = (("grad_l2", "gradient"), ("lap_l2", "Laplacian"))
+    clauses = []
+    if "regular" in mesh_names:
+        accurate = [m for m in methods
+                    if all(err[(m, "regular")][q] < good for q, _ in quantities)]
+        clauses.append(f"on the regular mesh {_names(accurate)} "
+                       f"{'is' if len(accurate) == 1 else 'are'} within {good:.0%} in both "
+                       f"derivatives, {_names([m for m in methods if m not in accurate])} not")
+    for q, label in quantities:
+        best = {g: min(methods, key=lambda m: err[(m, g)][q]) for g in mesh_names
+                if g != "regular"}
+        by_method = {}
+        for g, m in best.items():
+            by_method.setdefault(m, []).append(g)
+        clauses.append(f"the smallest {label} error is " + _names([
+            f"{m}'s on the {_names(gs)} mesh{'es' if len(gs) > 1 else ''}"
+            for m, gs in sorted(by_method.items())]))
+    if "SPH0" in methods:
+        for other in ("SPH1", "SPH2"):
+            if other not in methods:
+                continue
+            wins = [f"{label} on the {g} mesh" for q, label in quantities for g in mesh_names
+                    if err[(other, g)][q] < err[("SPH0", g)][q]]
+            clauses.append(f"{other} beats SPH0 " + ("nowhere" if not wins else
+                                                    "only in the " + _names(wins)))
+    for q, label in quantities:
+        by_mesh = {}
+        for m in methods:
+            by_mesh.setdefault(max(mesh_names, key=lambda g: err[(m, g)][q]), []).append(m)
+        clauses.append(f"the hardest mesh for the {label} is " + _names([
+            f"the {g} one for {_names(ms)}" for g, ms in sorted(by_mesh.items())]))
+    return "; ".join(clauses)
+
+
 def run(out: Path, workers=None) -> dict:
     """Run every study into `out`; return the headline numbers."""
     started = time.perf_counter()
@@ -209,11 +258,8 @@ def report_text(rows5, rows6, rows7, t4, t5, agreement, scan, ivp_rows, burgers_
         f"largest, {best['matches']} of 40, needs ○ below {best['good_below']:.0%} and Δ "
         f"below {best['fair_below']:.0%}, thresholds fitted to the paper rather than chosen.",
         "",
-        "Where we agree: every method is accurate on the regular mesh with the extension; "
-        "MPS's gradient is the most robust on irregular meshes and its Laplacian fails on the "
-        "algebraic and geometric meshes (errors of order 1 to 10: Eq. 70b is not consistent "
-        "where the spacing varies smoothly); SPH1 and SPH2 are worse than SPH0 on every mesh, "
-        "and the sinusoidal mesh is the hardest for all SPH variants.",
+        "What the errors say (each clause computed from the table below): "
+        + comparison_facts(err, good) + ".",
         "",
         f"Where we differ: with h = 8 dx the compact kernels smooth sin(2 pi x / 4) by "
         f"{min(compact_regular):.1%} to {max(compact_regular):.1%} even on the regular mesh "
