@@ -64,8 +64,6 @@ def heat_kernel(x, t, nu, dim=2):
 
 
 def burgers_cole_hopf(x, t, nu, u0, span=(-20.0, 20.0), points=40001):
-    from scipy.integrate import trapezoid
-
     """u(x, t) of Burgers' equation u_t + u u_x = nu u_xx on the line by Cole-Hopf:
 
         u(x, t) = int (x - y) / t e^{-F} dy / int e^{-F} dy,

@@ -15,7 +15,8 @@ from pathlib import Path
 from typing import Any
 
 from . import biot_savart, diffusion, initial, integrators, remesh
-from .schema import InputError, SceneError, build, key, non_negative, one_of, positive, unit_interval
+from .schema import (InputError, SceneError, build, key, non_negative, one_of, positive,
+                     unit_interval)
 
 if sys.version_info >= (3, 11):
     import tomllib

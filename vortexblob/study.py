@@ -90,7 +90,8 @@ def run_point(case, overrides) -> dict:
     row = dict(overrides)
     scene = load_case(case, overrides)
     d, t = scene.discretization, scene.time
-    row.update(scheme=scene.scheme, remesh_kernel=scene.remesh.kernel, spacing=d.spacing, overlap=d.overlap, dt=t.dt,
+    row.update(scheme=scene.scheme, remesh_kernel=scene.remesh.kernel, spacing=d.spacing,
+               overlap=d.overlap, dt=t.dt,
                viscosity=scene.viscosity, integrator=t.integrator,
                diffusion_number=scene.viscosity * t.dt / d.spacing ** 2)
     threads = numba.get_num_threads()

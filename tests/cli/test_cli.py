@@ -2,13 +2,11 @@
 
 import csv
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
-from tests.helpers import CASE_FILES, CASES, ROOT, vortexblob, write_case
+from tests.helpers import CASE_FILES, CASES, vortexblob, write_case
 
 DESIGN_FILES = ("summary.json", "diagnostics.csv", "particles.pvd", "checkpoint.npz",
                 "vorticity.png", "history.png", "run.json")

@@ -127,4 +127,5 @@ def test_the_report_states_only_what_the_errors_say():
     assert "on the regular mesh SPH0 is within 5% in both derivatives, MPS and SPH1 not" in text
     assert "SPH1 beats SPH0 only in the Laplacian on the algebraic mesh" in text
     assert "the smallest gradient error is SPH0's on the algebraic and sinusoidal meshes" in text
-    assert "the hardest mesh for the Laplacian is the regular one for MPS and the sinusoidal one for SPH0 and SPH1" in text
+    assert ("the hardest mesh for the Laplacian is the regular one for MPS and the sinusoidal "
+            "one for SPH0 and SPH1") in text
