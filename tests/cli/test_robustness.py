@@ -19,10 +19,17 @@ QUICK = ["--set", "discretization.spacing=0.04", "--set", "output.checkpoint_eve
 STEPS = 250  # long enough that an interrupt after the first checkpoint lands mid-run
 
 
+def _interruptible():
+    # A shell's background job (and so a test run started with `&`) ignores SIGINT, and a
+    # child inherits that; the run under test must see SIGINT as a user's Ctrl-C.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def start_run(out):
     return subprocess.Popen([sys.executable, "-m", "vortexblob", "run",
                              str(CASES / "lamb_oseen.toml"), "--out", str(out), *QUICK],
-                            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=_interruptible)
 
 
 def wait_for(path, proc, timeout=120, step=0):

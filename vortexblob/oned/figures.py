@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..plotting import _save
+from ..plotting import _pyplot, _save  # noqa: F401  (report.py draws through figures._pyplot)
 
 STYLE = {"FDM": dict(color="C0", lw=1.5), "SPH0": dict(color="C1", marker="o", ms=3, lw=1),
          "MPS": dict(color="C2", marker="s", ms=3, lw=1), "SPH1": dict(color="C3", lw=1),
