@@ -107,3 +107,13 @@ def test_to_dict_round_trips(tmp_path):
     s = load_case(CASES / "lamb_oseen.toml")
     again = from_dict(s.to_dict(), s.source)
     assert again == s
+
+
+def test_relative_errors_are_undefined_against_a_zero_field():
+    import numpy as np
+
+    from vortexblob.diagnostics import relative_errors
+
+    assert relative_errors(np.ones(4), np.zeros(4)) == {"l2": None, "linf": None}
+    got = relative_errors(np.array([1.0, 2.0]), np.array([1.0, 1.0]))
+    assert got["l2"] == np.sqrt(0.5) and got["linf"] == 1.0
