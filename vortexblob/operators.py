@@ -290,8 +290,9 @@ def pse_laplacian(positions, omega, volume, sigma, order=2, cutoff=DEFAULT_CUTOF
     n = xs.size
     sigma = _per_particle(sigma, n, "sigma")
     reach = float(np.sqrt(np.log(1.0 / cutoff) + 2.0 * np.log(np.log(1.0 / cutoff))))
-    cells = neighbors.build(xs, ys, reach * np.sqrt(2.0) * float(sigma.max()))
-    # every particle in cell order: contiguous sources, the same sums
+    # cells of half the reach: a target reads about 0.7x the candidates of reach-sized ones
+    cells = neighbors.build(xs, ys, 0.5 * reach * np.sqrt(2.0) * float(sigma.max()))
+    # every particle in cell order: contiguous sources
     k = cells.order
     result = np.empty(n)
     exchange_sums(xs[k], ys[k], _per_particle(omega, n, "omega")[k],
@@ -414,9 +415,11 @@ def blob_field(targets, positions, strength, length, kernel=None, cutoff=DEFAULT
     if xs.size == 0:
         return out[0], out[1]
     reach = kernel.radius(cutoff)
-    cells = neighbors.build(xs, ys, reach * float(length.max()))
+    gaussian = kernel.kernel_id == _kernels.GAUSSIAN and dim == 2
+    # the vectorised Gaussian sum reads fewer candidates from cells of half the reach
+    cells = neighbors.build(xs, ys, (0.5 if gaussian else 1.0) * reach * float(length.max()))
     k = cells.order  # the sources in cell order: contiguous memory
-    if kernel.kernel_id == _kernels.GAUSSIAN and dim == 2:
+    if gaussian:
         gaussian_field_sums(xt, yt, xs[k], ys[k], strength[k], 0.5 / length[k] ** 2,
                             0.5 * reach * reach, neighbors.in_cell_order(cells), out)
     else:
