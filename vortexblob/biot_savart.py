@@ -181,14 +181,11 @@ def point_vortex_fmm(positions, circulation, targets, tolerance):
 def add_near(positions, gamma, sigma, targets, a_max, lo, hi, u, v):
     """`near_sum` over cell lists of the sources sized to its search radius, the sources
     and the targets taken in cell order (contiguous memory; the same sums)."""
-    cells = neighbors.build(positions[:, 0], positions[:, 1],
-                            float(sigma.max()) * math.sqrt(2.0 * a_max))
-    s = cells.order
-    t = s if targets is positions else neighbors.build(
-        targets[:, 0], targets[:, 1], cells.cell_size).order
+    cells, s, t = neighbors.cell_ordered(positions, targets,
+                                         float(sigma.max()) * math.sqrt(2.0 * a_max))
     ut, vt = u[t], v[t]
     near_sum(positions[s, 0], positions[s, 1], gamma[s], 0.5 / (sigma[s] * sigma[s]), a_max,
-             lo, hi, targets[t, 0], targets[t, 1], neighbors.in_cell_order(cells), ut, vt)
+             lo, hi, targets[t, 0], targets[t, 1], cells, ut, vt)
     u[t], v[t] = ut, vt
 
 

@@ -1,4 +1,4 @@
-"""1 - exp(-a) in arithmetic that LLVM vectorises, in float64 and float32.
+"""1 - exp(-a) and exp(-a) in arithmetic that LLVM vectorises (1 - exp(-a) also in float32).
 
 The regularised Biot-Savart kernel needs 1 - exp(-r^2 / 2 sigma^2) for every pair;
 `math.exp` is a library call that stops LLVM from vectorising the loop around it,
@@ -32,14 +32,9 @@ def _as_float64(typingctx, bits):
 
 
 @njit(inline="always", cache=True)
-def one_minus_exp(a):
-    """1 - exp(-a) for a >= 0, to a few ulp, in arithmetic that LLVM vectorises.
-
-    a = k ln 2 + r with |r| <= ln 2 / 2, so 1 - exp(-a) = (1 - 2^-k) + 2^-k (1 - e^-r);
-    1 - e^-r by its Taylor polynomial to r^13 (no cancellation as a -> 0), 2^-k built
-    from its exponent bits. a is clamped at 40, where exp(-a) < 5e-18.
-    """
-    a = min(a, 40.0)
+def _reduced(a):
+    """(2^-k, 1 - e^-r) with a = k ln 2 + r, |r| <= ln 2 / 2: 1 - e^-r by its Taylor
+    polynomial to r^13 (no cancellation as r -> 0), 2^-k built from its exponent bits."""
     k = math.floor(a * INV_LN2 + 0.5)
     r = (a - k * LN2_HI) - k * LN2_LO
     q = C13
@@ -56,7 +51,15 @@ def one_minus_exp(a):
     q = q * r + C2
     q = q * r + C1
     q = q * r
-    p = _as_float64((1023 - np.int64(k)) << 52)
+    return _as_float64((1023 - np.int64(k)) << 52), q
+
+
+@njit(inline="always", cache=True)
+def one_minus_exp(a):
+    """1 - exp(-a) for a >= 0, to a few ulp, in arithmetic that LLVM vectorises:
+    1 - exp(-a) = (1 - 2^-k) + 2^-k (1 - e^-r) (`_reduced`). a is clamped at 40, where
+    exp(-a) < 5e-18."""
+    p, q = _reduced(min(a, 40.0))
     return (1.0 - p) + p * q
 
 
@@ -108,23 +111,7 @@ def _one_minus_exp_of(a):
 
 @njit(inline="always", cache=True)
 def exp_neg(a):
-    """exp(-a) for a >= 0, to a few ulp, in arithmetic that LLVM vectorises: the same
-    reduction as `one_minus_exp`, exp(-a) = 2^-k (1 - (1 - e^-r)); a is clamped at 700."""
-    a = min(a, 700.0)
-    k = math.floor(a * INV_LN2 + 0.5)
-    r = (a - k * LN2_HI) - k * LN2_LO
-    q = C13
-    q = q * r + C12
-    q = q * r + C11
-    q = q * r + C10
-    q = q * r + C9
-    q = q * r + C8
-    q = q * r + C7
-    q = q * r + C6
-    q = q * r + C5
-    q = q * r + C4
-    q = q * r + C3
-    q = q * r + C2
-    q = q * r + C1
-    q = q * r
-    return _as_float64((1023 - np.int64(k)) << 52) * (1.0 - q)
+    """exp(-a) for a >= 0, to a few ulp, in arithmetic that LLVM vectorises:
+    exp(-a) = 2^-k (1 - (1 - e^-r)) (`_reduced`); a is clamped at 700."""
+    p, q = _reduced(min(a, 700.0))
+    return p * (1.0 - q)

@@ -136,6 +136,19 @@ def _gauss_weights(f, i, reach, scale, out):
         out[k] = np.exp(-d * d * scale)
 
 
+@njit(inline="always", cache=True)
+def _node_weights(x, y, spacing, reach, scale, wx, wy):
+    """(ix, iy), the node below (x, y), with the Gaussian weights of the 2 reach nodes
+    ix + 1 - reach ... ix + reach along each axis written to wx and wy."""
+    fx = x / spacing
+    fy = y / spacing
+    ix = int(np.floor(fx))
+    iy = int(np.floor(fy))
+    _gauss_weights(fx, ix, reach, scale, wx)
+    _gauss_weights(fy, iy, reach, scale, wy)
+    return ix, iy
+
+
 @njit(cache=True)
 def spread(x, y, gamma, spacing, i0, j0, tau, reach, grid):
     """grid[i - i0, j - j0] += Gamma_p h^2 G_tau(x_ij - x_p), the Gaussian G_tau of
@@ -146,12 +159,7 @@ def spread(x, y, gamma, spacing, i0, j0, tau, reach, grid):
     wx = np.empty(2 * reach)
     wy = np.empty(2 * reach)
     for p in range(x.size):
-        fx = x[p] / spacing
-        fy = y[p] / spacing
-        ix = int(np.floor(fx))
-        iy = int(np.floor(fy))
-        _gauss_weights(fx, ix, reach, scale, wx)
-        _gauss_weights(fy, iy, reach, scale, wy)
+        ix, iy = _node_weights(x[p], y[p], spacing, reach, scale, wx, wy)
         g = gamma[p] * norm
         for a in range(2 * reach):
             ga = ix + a + 1 - reach - i0
@@ -170,12 +178,7 @@ def gather_gaussian(x, y, spacing, i0, j0, tau, reach, grid, out):
     for p in prange(x.size):
         wx = np.empty(2 * reach)
         wy = np.empty(2 * reach)
-        fx = x[p] / spacing
-        fy = y[p] / spacing
-        ix = int(np.floor(fx))
-        iy = int(np.floor(fy))
-        _gauss_weights(fx, ix, reach, scale, wx)
-        _gauss_weights(fy, iy, reach, scale, wy)
+        ix, iy = _node_weights(x[p], y[p], spacing, reach, scale, wx, wy)
         total = 0.0
         for a in range(2 * reach):
             ga = ix + a + 1 - reach - i0
@@ -235,16 +238,11 @@ def _lattice_only(positions, gamma, spacing, core):
 
 def _smooth_polynomial(positions, gamma, targets, spacing, wide, kernel):
     """The smooth part of core `wide`, scattered and gathered with a remeshing kernel."""
-    kid, reach = remesh.kernel_of(kernel)
-    both = np.vstack((positions, targets))
-    lo = np.floor(both.min(axis=0) / spacing).astype(np.int64) - reach
-    hi = np.floor(both.max(axis=0) / spacing).astype(np.int64) + reach + 1
-    grid = np.zeros(tuple(hi - lo + 1))
-    remesh.scatter(np.ascontiguousarray(positions[:, 0]), np.ascontiguousarray(positions[:, 1]),
-                   gamma, spacing, int(lo[0]), int(lo[1]), kid, reach, grid)
+    grid, i0, j0 = remesh.to_grid(positions, gamma, spacing, kernel,
+                                  box=np.vstack((positions, targets)))
     ug, vg = convolve(grid, spacing, wide)
-    return (remesh.interpolate(ug, lo[0], lo[1], targets, spacing, kernel),
-            remesh.interpolate(vg, lo[0], lo[1], targets, spacing, kernel))
+    return (remesh.interpolate(ug, i0, j0, targets, spacing, kernel),
+            remesh.interpolate(vg, i0, j0, targets, spacing, kernel))
 
 
 def _smooth_gaussian(positions, gamma, targets, spacing, wide, tolerance):
@@ -253,19 +251,16 @@ def _smooth_gaussian(positions, gamma, targets, spacing, wide, tolerance):
     tau = wide / math.sqrt(3.0)
     cut = math.sqrt(2.0 * math.log(1.0 / (SPREAD_CUT * tolerance)))
     reach = int(math.ceil(tau * cut / spacing)) + 1
-    both = np.vstack((positions, targets))
-    lo = np.floor(both.min(axis=0) / spacing).astype(np.int64) - reach
-    hi = np.floor(both.max(axis=0) / spacing).astype(np.int64) + reach + 1
-    grid = np.zeros(tuple(hi - lo + 1))
+    grid, i0, j0 = remesh.lattice_box(np.vstack((positions, targets)), spacing, reach)
     spread(np.ascontiguousarray(positions[:, 0]), np.ascontiguousarray(positions[:, 1]), gamma,
-           spacing, int(lo[0]), int(lo[1]), tau, reach, grid)
+           spacing, i0, j0, tau, reach, grid)
     ug, vg = convolve(grid, spacing, tau)
     xt = np.ascontiguousarray(targets[:, 0])
     yt = np.ascontiguousarray(targets[:, 1])
     u = np.empty(targets.shape[0])
     v = np.empty(targets.shape[0])
-    gather_gaussian(xt, yt, spacing, int(lo[0]), int(lo[1]), tau, reach, ug, u)
-    gather_gaussian(xt, yt, spacing, int(lo[0]), int(lo[1]), tau, reach, vg, v)
+    gather_gaussian(xt, yt, spacing, i0, j0, tau, reach, ug, u)
+    gather_gaussian(xt, yt, spacing, i0, j0, tau, reach, vg, v)
     return u, v
 
 
@@ -280,15 +275,11 @@ def split_velocity(positions, gamma, core, targets, spacing, wide, a_max,
         u, v = _smooth_polynomial(positions, gamma, targets, spacing, wide, interpolation)
     if wide <= core:
         return np.column_stack((u, v))
-    cells = neighbors.build(positions[:, 0], positions[:, 1],
-                            CELL_FRACTION * wide * math.sqrt(2.0 * a_max))
-    s = cells.order
-    t = s if targets is positions else neighbors.build(
-        targets[:, 0], targets[:, 1], cells.cell_size).order
+    cells, s, t = neighbors.cell_ordered(positions, targets,
+                                         CELL_FRACTION * wide * math.sqrt(2.0 * a_max))
     ut, vt = u[t], v[t]
     remainder_sum(positions[s, 0], positions[s, 1], gamma[s], 0.5 / (core * core),
-                  (core / wide) ** 2, a_max, targets[t, 0], targets[t, 1],
-                  neighbors.in_cell_order(cells), ut, vt)
+                  (core / wide) ** 2, a_max, targets[t, 0], targets[t, 1], cells, ut, vt)
     u[t], v[t] = ut, vt
     return np.column_stack((u, v))
 

@@ -63,6 +63,17 @@ def in_cell_order(cells: CellList) -> CellList:
     return cells._replace(order=np.arange(cells.order.size, dtype=np.int64))
 
 
+def cell_ordered(sources, targets, cell_size: float):
+    """(cells, s, t) for a pair sum read in cell order: the cell list of the (N, 2)
+    `sources` in cell order (`in_cell_order`), the permutation s that puts the sources in
+    that order, and t that puts the (M, 2) `targets` in their own cell order (s itself
+    when the targets are the sources)."""
+    cells = build(sources[:, 0], sources[:, 1], cell_size)
+    s = cells.order
+    t = s if targets is sources else build(targets[:, 0], targets[:, 1], cells.cell_size).order
+    return in_cell_order(cells), s, t
+
+
 @njit(cache=True)
 def _bin(x, y, x0, y0, cell_size, nx, ny):
     n = x.size

@@ -111,17 +111,22 @@ def kernel_of(name):
         raise ValueError(f"remesh kernel must be one of {sorted(KERNELS)}, got {name!r}") from None
 
 
-def to_grid(positions, values, spacing, kernel="m4p", margin=0):
+def lattice_box(points, spacing, reach):
+    """(zeros, i0, j0): a grid of the nodes that a stencil reaching `reach` nodes to either
+    side touches from the (N, 2) `points`; grid[a, b] is node (i0 + a, j0 + b)."""
+    lo = np.floor(points.min(axis=0) / spacing).astype(np.int64) - reach
+    hi = np.floor(points.max(axis=0) / spacing).astype(np.int64) + reach + 1
+    return np.zeros((int(hi[0] - lo[0]) + 1, int(hi[1] - lo[1]) + 1)), int(lo[0]), int(lo[1])
+
+
+def to_grid(positions, values, spacing, kernel="m4p", box=None):
     """(grid, i0, j0): `values` scattered onto the nodes that the kernel reaches from the
-    positions, with `margin` more nodes on every side."""
+    positions (or from all of `box`, (M, 2) points that include them)."""
     kid, reach = kernel_of(kernel)
-    lo = np.floor(positions.min(axis=0) / spacing).astype(np.int64) - reach - margin
-    hi = np.floor(positions.max(axis=0) / spacing).astype(np.int64) + reach + 1 + margin
-    grid = np.zeros((int(hi[0] - lo[0]) + 1, int(hi[1] - lo[1]) + 1))
+    grid, i0, j0 = lattice_box(positions if box is None else box, spacing, reach)
     scatter(np.ascontiguousarray(positions[:, 0]), np.ascontiguousarray(positions[:, 1]),
-            np.ascontiguousarray(values, dtype=np.float64), spacing, int(lo[0]), int(lo[1]),
-            kid, reach, grid)
-    return grid, int(lo[0]), int(lo[1])
+            np.ascontiguousarray(values, dtype=np.float64), spacing, i0, j0, kid, reach, grid)
+    return grid, i0, j0
 
 
 def interpolate(grid, i0, j0, points, spacing, kernel="m4p"):

@@ -62,25 +62,40 @@ def test_remesh_conserves_the_invariants_to_round_off(rng, spacing, kernel):
     assert np.allclose(new_p / spacing, np.round(new_p / spacing), atol=1e-9)
 
 
-@pytest.mark.parametrize("kernel", sorted(remesh.KERNELS))
-def test_remesh_of_lattice_blobs_is_the_identity(rng, kernel):
-    h = 0.1
+def lattice_blobs(rng, h):
     i, j = np.meshgrid(np.arange(-5, 6), np.arange(-3, 4), indexing="ij")
     positions = np.column_stack((i.ravel() * h, j.ravel() * h))
-    circulation = rng.normal(size=positions.shape[0])
+    return positions, rng.normal(size=positions.shape[0])
+
+
+def sorted_blobs(positions, circulation):
+    order = np.lexsort((positions[:, 1], positions[:, 0]))
+    return positions[order], circulation[order]
+
+
+def test_remesh_of_lattice_blobs_is_the_identity(rng):
+    h = 0.1
+    positions, circulation = lattice_blobs(rng, h)
+    new_p, new_c = remesh.remesh(positions, circulation, h)
+    # x / h may round below an integer: its neighbours then get round-off weights.
+    kept = np.abs(new_c) > 1e-13
+    assert np.abs(new_c[~kept]).max(initial=0.0) < 1e-14
+    new_p, new_c = sorted_blobs(new_p[kept], new_c[kept])
+    ref_p, ref_c = sorted_blobs(positions, circulation)
+    assert np.allclose(new_p, ref_p, atol=1e-12)
+    assert np.allclose(new_c, ref_c, atol=1e-14)
+
+
+@pytest.mark.parametrize("kernel", sorted(remesh.KERNELS))
+def test_remesh_of_exact_lattice_blobs_is_exactly_the_identity(rng, kernel):
+    """With h a power of two, x / h is exact: every weight is exactly 1 or 0."""
+    h = 0.125
+    positions, circulation = lattice_blobs(rng, h)
     new_p, new_c = remesh.remesh(positions, circulation, h, kernel=kernel)
-    # x / h may round below an integer: its neighbours then get round-off weights, at most
-    # the stencil's node count times eps |x / h| max|Omega| (the kernels' slopes are < 1).
-    _, reach = remesh.KERNELS[kernel]
-    bound = (2 * reach) ** 2 * np.finfo(float).eps * np.abs(positions / h).max() \
-        * np.abs(circulation).max()
-    kept = np.abs(new_c) > bound
-    assert np.abs(new_c[~kept]).max(initial=0.0) < bound
-    new_p, new_c = new_p[kept], new_c[kept]
-    order = np.lexsort((new_p[:, 1], new_p[:, 0]))
-    ref = np.lexsort((positions[:, 1], positions[:, 0]))
-    assert np.allclose(new_p[order], positions[ref], atol=1e-12)
-    assert np.allclose(new_c[order], circulation[ref], atol=1e-14)
+    kept = new_c != 0.0
+    new_p, new_c = sorted_blobs(new_p[kept], new_c[kept])
+    ref_p, ref_c = sorted_blobs(positions, circulation)
+    assert np.array_equal(new_p, ref_p) and np.array_equal(new_c, ref_c)
 
 
 def test_population_control_drops_negligible_blobs(rng):
