@@ -67,6 +67,20 @@ def pse_symbol_max(overlap: float, order: int) -> float:
                               / eps ** 4, int(math.ceil(8.0 * eps)), exchange=True)
 
 
+def pse_rate_error(overlap: float, order: int) -> float:
+    """Relative error of the PSE decay rate of long waves on the infinite lattice:
+    1 - M2 / 2, M2 = sum_n eta(|n|^2 / eps^2) n_x^2 / eps^4 (h = 1, eps = sqrt(2) overlap)
+    the lattice's second moment of the kernel, 2 in the continuum. The lattice aliases
+    the kernel by about exp(-(pi eps)^2); this error does not fall with h: at overlap 1
+    it is 3.9e-6 for pse4 (2.0e-7 for pse), 9.2e-8 at overlap 1.1."""
+    eps = math.sqrt(2.0) * overlap
+    reach = int(math.ceil(8.0 * eps))
+    n = np.arange(-reach, reach + 1, dtype=float)
+    nx, ny = np.meshgrid(n, n, indexing="ij")
+    eta = operators.pse_kernel_values((nx ** 2 + ny ** 2) / eps ** 2, order)
+    return float(1.0 - 0.5 * (eta * nx ** 2).sum() / eps ** 4)
+
+
 @functools.lru_cache(maxsize=64)
 def mps_symbol_max(radius: float) -> float:
     """Spectral radius of the MPS Laplacian (Eq. 70b in 2D, weight r_e / r - 1) on the

@@ -44,6 +44,22 @@ def test_pse_laplacian_of_a_smooth_field(order, tolerance):
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("overlap", [1.0, 1.1])
+def test_pse4_long_wave_rate_on_the_lattice_has_the_aliasing_error_of_its_moment(overlap):
+    """The operator applied to cos(q x) with q h = 0.02 decays at nu q^2 (1 - e), e the
+    lattice moment error stability.pse_rate_error (3.9e-6 at overlap 1, 9.2e-8 at 1.1;
+    the continuum pse4 error (q eps)^4 is 1e-8 here), read at a node far from the edges."""
+    h, q = 1.0, 0.02
+    i, j = np.meshgrid(np.arange(-30, 31), np.arange(-30, 31), indexing="ij")
+    p = np.column_stack((i.ravel() * h, j.ravel() * h))
+    lap = operators.pse_laplacian(p, np.cos(q * p[:, 0]), h * h, overlap * h, order=4)
+    centre = np.flatnonzero((i.ravel() == 0) & (j.ravel() == 0))[0]
+    measured = 1.0 + lap[centre] / q ** 2
+    expected = stability.pse_rate_error(overlap, 4)
+    assert measured == pytest.approx(expected, abs=3e-8)
+    assert expected > 3e-6 if overlap == 1.0 else expected < 1e-7
+
+
 @pytest.mark.parametrize("scheme", ["pse", "pse4"])
 def test_pse_limit_is_measured(scheme):
     s = diffusion.build(scene_with(scheme, overlap=1.0, h=1.0, nu=1.0))
