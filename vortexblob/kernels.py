@@ -22,6 +22,12 @@ MPS = 3
 C1_POLY = 4
 C1_COS = 5
 
+#: A pair within this fraction of the support h from its edge counts as outside (the
+#: kernel's right-hand limit, 0): where w' or w'' jumps at r = h (the C1 Gaussians, MPS),
+#: lattice neighbours at exactly r = h then count the same whatever the rounding of their
+#: positions.
+SUPPORT_EDGE = 1e-9
+
 #: Relative size below which a truncated kernel is treated as zero.
 DEFAULT_CUTOFF = 1e-12
 
@@ -99,7 +105,7 @@ def evaluate(kernel, r, gamma, dim, ratio, scale):
         lap = (r * r * inv2 - dim) * inv2 * w
         return w, dw, d2w, lap
     q = r / gamma
-    if q >= 1.0:
+    if q >= 1.0 - SUPPORT_EDGE:
         return 0.0, 0.0, 0.0, 0.0
     if kernel == C1_POLY or kernel == C1_COS:
         c = scale / gamma ** dim

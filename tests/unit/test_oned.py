@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from vortexblob import kernels
+from vortexblob import kernels, operators
 from vortexblob.oned import derivatives, meshes, operator_study
 
 L = 4.0
@@ -79,15 +79,34 @@ def test_without_the_extension_the_ends_are_wrong():
 
 
 def test_c1_gaussians_need_a_support_of_about_four_gamma():
-    """Section 7: h = 2 dx truncates the Gaussian (Laplacian error of order one); from
-    h = 4 dx on the error is the Gaussian's own smoothing, about 1 %."""
-    rows = {(r["form"], r["h_over_dx"]): r for r in operator_study.section7()[1]
-            if r["extended"]}
+    """Section 7 under the stated rule (pairs at the support's edge excluded): h = 2 dx
+    truncates the Gaussian (Laplacian error of order one, 0.55 / 0.41 measured); from
+    h = 4 dx on the error is the Gaussian's own smoothing, about 1 %. With the edge pairs
+    included (their inner limit) h = 2 dx gives 9 % / 0.6 %: the edge decides that case."""
+    rows = {(r["form"], r["h_over_dx"], r["edge_pairs"]): r
+            for r in operator_study.section7()[1] if r["extended"]}
     for form in ("poly", "cos"):
-        assert rows[(form, 2)]["lap_l2"] > 0.5
+        assert rows[(form, 2, "excluded")]["lap_l2"] > 0.3
+        assert rows[(form, 2, "included")]["lap_l2"] < 0.1
         for ratio in (4, 8):
-            assert rows[(form, ratio)]["lap_l2"] < 0.02
-            assert rows[(form, ratio)]["grad_l2"] < 0.02
+            for edge in ("excluded", "included"):
+                assert rows[(form, ratio, edge)]["lap_l2"] < 0.02
+                assert rows[(form, ratio, edge)]["grad_l2"] < 0.02
+
+
+@pytest.mark.parametrize("form", ["poly", "cos"])
+def test_pairs_at_the_support_edge_count_the_same_whatever_the_rounding(form):
+    """A regular row with neighbours at exactly r = h = 2 dx, placed at two origins whose
+    positions round differently: the Laplacian of the same values is the same."""
+    kernel = kernels.gaussian_c1(form, 2.0)
+    dx = 0.1
+    values = np.sin(np.arange(40) * dx * np.pi / 2)
+    laplacians = []
+    for origin in (0.05, 1000.05):
+        x = origin + dx * np.arange(40)
+        laplacians.append(operators.sph_laplacian(x, values, dx, 1.0, 2 * dx, kernel))
+    scale = np.abs(laplacians[0]).max()
+    assert np.abs(laplacians[0] - laplacians[1]).max() < 1e-6 * scale
 
 
 def test_ratings_and_agreement_count():

@@ -70,15 +70,24 @@ def section6(n=40):
 #: Section 7 (Figure 20): gamma = dx = 0.1 (N = 40), h = 2, 4 and 8 dx.
 SECTION7_RATIOS = (2, 4, 8)
 
+#: The "included" reading of Section 7 widens the support by this fraction (gamma kept):
+#: the neighbours at exactly r = h then count with the kernel's inner limit.
+EDGE_WIDENING = 1e-6
+
 
 def section7(n=40):
+    """Figure 20's curves and the error rows, under the rule (pairs at the support's edge
+    excluded, `kernels.SUPPORT_EDGE`) and, as a second reading, with them included."""
     figures, rows = {}, []
-    for form, ratio in itertools.product(("poly", "cos"), SECTION7_RATIOS):
-        method = derivatives.Method(f"C1 {form}, h = {ratio} dx",
-                                    kernels.gaussian_c1(form, ratio), ratio, ratio)
-        c = curves(method, "regular", n)
-        figures[(form, ratio)] = c
-        rows += _error_row(method.name, c, form=form, h_over_dx=ratio)
+    for edge, widen in (("excluded", 1.0), ("included", 1.0 + EDGE_WIDENING)):
+        for form, ratio in itertools.product(("poly", "cos"), SECTION7_RATIOS):
+            method = derivatives.Method(f"C1 {form}, h = {ratio} dx",
+                                        kernels.gaussian_c1(form, ratio * widen),
+                                        ratio * widen, ratio)
+            c = curves(method, "regular", n)
+            if edge == "excluded":
+                figures[(form, ratio)] = c
+            rows += _error_row(method.name, c, form=form, h_over_dx=ratio, edge_pairs=edge)
     return figures, rows
 
 

@@ -205,7 +205,10 @@ def report_text(rows5, rows6, rows7, t4, t5, agreement, scan, ivp_rows, burgers_
     good, fair = derivatives.THRESHOLDS
     cols = ["method", "mesh", "extended", "grad_l2", "grad_linf", "lap_l2", "lap_linf"]
     sec5_cols = ["case", "extended", "grad_l2", "grad_linf", "lap_l2", "lap_linf"]
-    sec7_cols = ["case", "extended", "grad_l2", "grad_linf", "lap_l2", "lap_linf"]
+    sec7_cols = ["case", "edge_pairs", "extended", "grad_l2", "grad_linf", "lap_l2", "lap_linf"]
+    sec7 = {(r["form"], r["h_over_dx"], r["edge_pairs"]): r for r in rows7 if r["extended"]}
+    wide = [sec7[(f, ratio, e)][k] for f in ("poly", "cos") for ratio in (4, 8)
+            for e in ("excluded", "included") for k in ("grad_l2", "lap_l2")]
     ivp_cols = ["problem", "figure", "method", "t_reached", "failure", "reference",
                 "points_compared", "rho_l2", "u_l2", "rho_min", "mass_change"]
     lines = [
@@ -281,12 +284,19 @@ def report_text(rows5, rows6, rows7, t4, t5, agreement, scan, ivp_rows, burgers_
         "",
         markdown(rows7, sec7_cols),
         "",
-        "As in the paper, h = 2 dx truncates the Gaussian too early (the Laplacian's error is "
-        "of order one), and h >= 4 dx is enough: with the extension both forms are within "
-        "about 1 % of the exact derivatives, the Gaussian's own smoothing error. At h = 2 dx "
-        "the second neighbours sit on the edge of the support, where the C1 kernels' w'' "
-        "jumps (from 8 alpha exp(-h^2 / 2 gamma^2) / h^2 to 0 for Eq. 90a): the rounding of "
-        "the midpoints decides which of them count, hence the isolated spikes of Figure 20.",
+        "Pairs at the edge of the support count as outside (`kernels.SUPPORT_EDGE`: within "
+        "1e-9 h of r = h), a rule that does not depend on how the positions round; the "
+        "`included` rows widen the support by "
+        f"{operator_study.EDGE_WIDENING:g} (gamma kept), so that the same pairs count with "
+        "the kernel's inner limit. At h = 2 dx the second neighbours sit exactly at r = h, "
+        "where the C1 kernels' w'' jumps (from 8 alpha exp(-h^2 / 2 gamma^2) / h^2 to 0 for "
+        "Eq. 90a), and the two readings differ: the Laplacian's L2 error with the extension is "
+        f"{sec7[('poly', 2, 'excluded')]['lap_l2']:.0%} (Eq. 90a) and "
+        f"{sec7[('cos', 2, 'excluded')]['lap_l2']:.0%} (Eq. 90b) with those pairs excluded, "
+        f"{sec7[('poly', 2, 'included')]['lap_l2']:.1%} and "
+        f"{sec7[('cos', 2, 'included')]['lap_l2']:.1%} with them included. From h = 4 dx on "
+        f"both readings give errors from {min(wide):.2%} to {max(wide):.2%} for both "
+        "derivatives, the Gaussian's own smoothing error.",
         "",
         "## Section 6.3: initial-value problems (Figures 12-19)",
         "",
