@@ -59,4 +59,9 @@ def test_paper1d_ivp_table_has_every_problem_and_method(paper1d):
     finished = [r for r in rows if not r["failure"]]
     assert all(float(r["t_reached"]) == float(r["t_end"]) for r in finished)
     lagrangian = [r for r in rows if r["method"] != "FDM"]
-    assert all(float(r["mass_change"]) == 0.0 for r in lagrangian)
+    # sum rho_i dx_i of the particles' own density: measured, within 2 % of the carried
+    # masses (0.07 % to 1.4 %), where the fixed grid gains 17 % on the rectangle
+    change = [abs(float(r["mass_change"])) for r in lagrangian]
+    assert all(0.0 < c < 0.02 for c in change)
+    fdm = {r["problem"]: float(r["mass_change"]) for r in rows if r["method"] == "FDM"}
+    assert fdm["gravity_rectangle"] > 0.1

@@ -149,12 +149,16 @@ def error_rows(results):
 
 
 def mass_change(result, lagrangian):
-    """Relative change of the total mass from the first to the last snapshot: sum M_i for
-    particles (fixed by construction), sum rho_i dx for the fixed grid (inflow)."""
+    """Relative change of the total mass from the first to the last snapshot, sum rho_i
+    dx_i: for particles with the cell widths of Eq. 74a from their current positions (the
+    carried masses M_i are fixed; this measures how far the density the method computes
+    is from them), for the fixed grid on its own cells (inflow through the ends)."""
     if lagrangian:
-        return 0.0 if result.mass is not None else math.nan
-    first = result.rho[0].sum()
-    return float(result.rho[-1].sum() / first - 1.0)
+        first, last = (float(np.sum(result.rho[k] * ivp.centred_widths(result.x[k])))
+                       for k in (0, -1))
+    else:
+        first, last = result.rho[0].sum(), result.rho[-1].sum()
+    return float(last / first - 1.0)
 
 
 def convergence_rows(results):

@@ -202,6 +202,10 @@ def report_text(rows5, rows6, rows7, t4, t5, agreement, scan, ivp_rows, burgers_
     lengths_rows = [r for r in ivp_rows if r["problem"] == "viscous_exponential"
                     and r["method"].startswith("MPS")]
     best = max(scan, key=lambda r: r["matches"])
+    algebraic = meshes.widths("algebraic", 40, operator_study.DOMAIN)
+    burgers = ivp.PROBLEMS["burgers"]
+    jump = burgers.end_velocity[0] - burgers.end_velocity[1]
+    smoothed = ivp.PROBLEMS["viscous_trapezoid"]
     good, fair = derivatives.THRESHOLDS
     cols = ["method", "mesh", "extended", "grad_l2", "grad_linf", "lap_l2", "lap_linf"]
     sec5_cols = ["case", "extended", "grad_l2", "grad_linf", "lap_l2", "lap_linf"]
@@ -267,7 +271,7 @@ def report_text(rows5, rows6, rows7, t4, t5, agreement, scan, ivp_rows, burgers_
         f"Where we differ: with h = 8 dx the compact kernels smooth sin(2 pi x / 4) by "
         f"{min(compact_regular):.1%} to {max(compact_regular):.1%} even on the regular mesh "
         "(their second moment is large), which the paper rates ○; SPH0's Laplacian on the "
-        f"algebraic mesh (cells from 0.011 to 0.19) has a {err[('SPH0', 'algebraic')]['lap_l2']:.0%} "
+        f"algebraic mesh (cells from {algebraic.min():.2g} to {algebraic.max():.2g}) has a {err[('SPH0', 'algebraic')]['lap_l2']:.0%} "
         f"error, and MPS's Laplacian on the random mesh {err[('MPS', 'random')]['lap_l2']:.0%} "
         "(the paper: ○), because a spacing perturbation of a few per cent enters Eq. 70b "
         "divided by dx^2. MPS's gradient on the geometric mesh is accurate here "
@@ -323,20 +327,25 @@ def report_text(rows5, rows6, rows7, t4, t5, agreement, scan, ivp_rows, burgers_
         markdown(convergence),
         "",
         f"FDM on Burgers' problem at N = {ivp_study.BURGERS_FINE}: max |u - u_Cole-Hopf| = "
-        f"{burgers_max:.2e} at t = 2.5 (Figure 17).",
+        f"{burgers_max:.2e} at t = {burgers.end_time:g} (Figure 17).",
         "",
-        "Lagrangian mass is conserved exactly: the particles carry fixed masses M_i, and the "
-        "reference's rho_i dx_i sums to the initial mass to round-off. The fixed grid gains "
+        "The particles carry fixed masses M_i; the density they compute, summed over their "
+        "cells (rho_i dx_i, dx_i of Eq. 74a), changes by up to "
+        f"{max(abs(r['mass_change']) for r in ivp_rows if r['method'] != 'FDM'):.1e} "
+        "(`mass_change` of the particle rows; of the largest, "
+        f"{max((r for r in ivp_rows if r['method'] != 'FDM'), key=lambda r: abs(r['mass_change']))['problem']}). "
+        "The fixed grid gains "
         f"mass through its ends ({inflow['gravity_rectangle']:.0%} on the rectangular problem "
-        f"of Figure 13, {inflow['burgers']:.0%} on Burgers, where fluid flows in at speed 0.5 "
-        "from both sides).",
+        f"of Figure 13, {inflow['burgers']:.0%} on Burgers, where fluid flows in at speed "
+        f"{burgers.end_velocity[0]:g} from both sides).",
         "",
         "Burgers' density has no reference: the fluid piles into the shock without bound, and "
         f"the fixed grid's density at N = {ivp_study.BURGERS_FINE} and "
         f"{ivp_study.BURGERS_FINER} differs by {burgers_fdm['rho_max_difference']:.3g} in a "
         f"peak of {burgers_fdm['rho_max']:.3g}. The particle runs stop where particles "
-        f"cross inside the shock ({'; '.join(stops) or 'none here'}): 41 particles cannot "
-        "resolve a shock of width 2 nu / Delta u = 0.04, the paper's 'SPH0 and MPS "
+        f"cross inside the shock ({'; '.join(stops) or 'none here'}): {burgers.n} particles "
+        f"cannot resolve a shock of width 2 nu / Delta u = {2 * burgers.viscosity / jump:g}, "
+        "the paper's 'SPH0 and MPS "
         "solutions do not give good approximations'. Their last good snapshot is kept and "
         "compared.",
         "",
@@ -368,8 +377,10 @@ def report_text(rows5, rows6, rows7, t4, t5, agreement, scan, ivp_rows, burgers_
         "- **Velocity boundary conditions for particles**: none (the end particles move with "
         "their own equation) except Burgers' prescribed u.",
         "- **Eq. 86 and Eq. 82** are applied to the smoothed trapezoid only, as in the paper; "
-        "the reference leaves out the artificial viscosity mu (a diffusivity mu / dt = 0.002 "
-        "on rho and u, 10 % of nu), which is part of the differences in that row.",
+        "the reference leaves out the artificial viscosity mu (a diffusivity mu / dt = "
+        f"{smoothed.artificial / smoothed.dt:g} on rho and u, "
+        f"{smoothed.artificial / smoothed.dt / smoothed.viscosity:.0%} of nu), which is part "
+        "of the differences in that row.",
         "",
     ]
     return "\n".join(lines)
