@@ -90,3 +90,39 @@ def burgers_cole_hopf(x, t, nu, u0, span=(-20.0, 20.0), points=40001):
         e = np.exp(-(f - f.min(axis=1, keepdims=True)))
         out[start:start + 256] = trapezoid((xs - y) * e, y, axis=1) / (t * trapezoid(e, y, axis=1))
     return out
+
+
+def collins_dennis_drag(reynolds, T):
+    """Drag coefficient C_D = F_x / (rho U^2 R) of an impulsively started circular cylinder
+    at early times T = t U / R, Re = U D / nu: the series of Collins & Dennis (1973),
+    J. Fluid Mech. 60, 105-127, their Eqs. 80 (friction) and 81 (pressure), with
+    k = 2 sqrt(2 T / Re). To leading order both halves are 2 sqrt(2 pi / (Re T)) (Bar-Lev &
+    Yang 1975): C_D ~ 4 sqrt(2 pi / (Re T)). Valid while the boundary layer is thin and
+    unseparated (T below about 0.5-1)."""
+    T = np.asarray(T, float)
+    k = 2.0 * np.sqrt(2.0 * T / reynolds)
+    front = np.pi / np.sqrt(2.0 * reynolds * T)
+    common = 2.257 + k - 0.141 * k ** 2
+    friction = front * (common + 0.062 * k ** 3
+                        - (0.092 - 1.6 * k + 6.9 * k ** 2 - 22.7 * k ** 3) * T ** 2
+                        - (0.074 - 1.24 * k + 12.12 * k ** 2 + 24.35 * k ** 3) * T ** 4
+                        + (0.008 + 0.196 * k) * T ** 6)
+    pressure = front * (common + (4.59 - 22.1 * k + 78.8 * k ** 2) * T ** 2
+                        + (2.68 - 40.5 * k + 219.3 * k ** 3) * T ** 4 + 0.894 * T ** 6)
+    return friction + pressure
+
+
+#: The KL95 drag curves shipped in vortexblob/data, by Reynolds number.
+KL95_REYNOLDS = (550, 3000)
+
+
+def kl95_drag(reynolds):
+    """(T, C_D) of Koumoutsakos & Leonard (1995) at Re = 550 or 3000 (digitised), or None."""
+    from pathlib import Path
+
+    for re in KL95_REYNOLDS:
+        if abs(reynolds / re - 1.0) < 0.01:
+            path = Path(__file__).with_name("data") / f"kl95_cylinder_re{re}.csv"
+            data = np.loadtxt(path, delimiter=",", skiprows=4)
+            return data[:, 0], data[:, 1]
+    return None

@@ -232,12 +232,12 @@ def _loglog(series, path, solid):
 
 def step_rows(quick, spacings=None, tolerance=1e-6):
     """Wall time of one rk2 step (two velocity and two pse evaluations, the velocity by
-    "auto" at `tolerance`) and one remesh, Lamb-Oseen blobs from 10^4 to 4 x 10^6."""
+    "auto" at `tolerance`) and one remesh, Lamb-Oseen blobs from 5,757 to 4,008,197."""
     from . import scene as sc
     from .simulation import Simulation
 
     if spacings is None:
-        spacings = (0.04, 0.02) if quick else (0.02, 0.01, 0.005, 0.0025, 0.00125)
+        spacings = (0.04, 0.02) if quick else (0.02, 0.01, 0.005, 0.0025, 0.0015, 0.00125, 0.00076)
     rows = []
     for h in spacings:
         dt = min(0.01, 0.8 * h * h / 0.01)  # below the pse / rk2 limit: no sub-steps

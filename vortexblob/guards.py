@@ -109,9 +109,15 @@ def check_stage(state, step, t):
 class Watch:
     """The in-run checks, against the initial blobs and the run's reference point."""
 
-    def __init__(self, blobs, origin, core_radius, plan, freestream=None, start=0.0):
-        self.max_circulation = float(np.abs(blobs.circulation).max(initial=0.0))
-        extent = float(np.sqrt(((blobs.positions - origin) ** 2).sum(axis=1).max(initial=0.0)))
+    def __init__(self, blobs, origin, core_radius, plan, freestream=None, start=0.0,
+                 circulation_scale=0.0, extent=0.0):
+        """`circulation_scale` and `extent` (bodies: the largest panel circulation of the
+        potential-flow sheet, the bodies' reach) stand in where the initial blobs give
+        smaller ones, or none."""
+        self.max_circulation = max(float(np.abs(blobs.circulation).max(initial=0.0)),
+                                   circulation_scale)
+        extent = max(extent, float(np.sqrt(((blobs.positions - origin) ** 2)
+                                           .sum(axis=1).max(initial=0.0))))
         self.runaway_radius = RUNAWAY_FACTOR * max(extent, core_radius)
         self.speed = 0.0 if freestream is None else float(np.hypot(*freestream))
         self.start = start

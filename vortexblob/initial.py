@@ -50,11 +50,7 @@ def gaussian_vorticity(points, circulation, center, core2):
 
 
 def _element(name):
-    def add(cls):
-        cls.type = name
-        ELEMENTS.register(name)(cls)
-        return cls
-    return add
+    return ELEMENTS.typed(name)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -398,7 +394,10 @@ def deconvolve(points, circulation, omega, spacing, sigma, iterations=DECONVOLUT
 
 
 def is_axisymmetric(scene) -> bool:
-    """All elements are single Gaussians and share one centre: the flow is a pure rotation."""
+    """All elements are single Gaussians and share one centre: the flow is a pure rotation
+    (never with bodies)."""
+    if not scene.vortices or scene.bodies:
+        return False
     c0 = scene.vortices[0].center
     return all(type(v) in (LambOseen, Gaussian, Point) and tuple(v.center) == tuple(c0)
                for v in scene.vortices)

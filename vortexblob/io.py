@@ -104,5 +104,9 @@ def read_vtu(path):
     """(positions (N, 2), point data) of a VTU snapshot written by `write_vtu`."""
     import meshio
 
+    if 'NumberOfPoints="0"' in Path(path).read_text(errors="replace")[:4096]:
+        # a run with bodies starts from no blobs; meshio cannot read an empty point set
+        return np.zeros((0, 2)), {name: np.zeros(0) for name in ("circulation", "core_radius",
+                                                                  "vorticity")}
     mesh = meshio.read(path)
     return np.ascontiguousarray(mesh.points[:, :2], dtype=float), dict(mesh.point_data)

@@ -85,6 +85,9 @@ def run_figures(out: Path):
         if run.theory is not None:
             trajectory_figure(plt, run, run.rows, out / "trajectories.png")
             written.append("trajectories.png")
+        if (out / "forces.csv").exists():
+            forces_figure(plt, run, out / "forces.csv", out / "forces.png")
+            written.append("forces.png")
     finally:
         plt.close("all")
     return written
@@ -107,8 +110,12 @@ def vorticity_figure(plt, run, path):
     panels = 1 if run.solution is None else 2
     fig, axes = plt.subplots(1, panels, figsize=(5.2 * panels, 4.4), squeeze=False)
     ax = axes[0, 0]
-    im = ax.pcolormesh(gx, gy, omega, shading="auto", cmap="RdBu_r",
-                       vmin=-np.abs(omega).max(), vmax=np.abs(omega).max())
+    # with bodies the wall's thin layer would set the scale: take the 99th percentile
+    top = float(np.percentile(np.abs(omega), 99) if run.scene.bodies else np.abs(omega).max())
+    im = ax.pcolormesh(gx, gy, omega, shading="auto", cmap="RdBu_r", vmin=-top, vmax=top)
+    for spec in run.scene.bodies:
+        body = spec.build(run.scene.discretization.spacing)
+        ax.fill(*body.nodes.T, color="0.6", zorder=3)
     fig.colorbar(im, ax=ax, label="vorticity")
     ax.set_title(f"blob vorticity, t = {run.time:.4g}")
     if run.solution is not None:
@@ -213,5 +220,48 @@ def trajectory_figure(plt, run, rows, path):
     axes[1].set_ylabel(theory.column)
     axes[1].set_title(theory.quantity)
     axes[1].legend()
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def forces_figure(plt, run, csv_path, path):
+    """cd and cl against time from forces.csv; for one circle in a free stream against
+    T = t U / R, with the Collins-Dennis early-time series and, at Re = 550 or 3000, the
+    digitised curve of Koumoutsakos & Leonard (1995)."""
+    from . import analytic, io
+
+    rows = io.read_csv(csv_path)[1:]  # the first step carries the impulsive start
+    t = np.array([float(r["t"]) for r in rows])
+    cd = np.array([float(r["cd"]) for r in rows])
+    cl = np.array([float(r["cl"]) for r in rows])
+    scene = run.scene
+    speed = float(np.hypot(*scene.flow.freestream))
+    circle = len(scene.bodies) == 1 and scene.bodies[0].type == "circle" and speed > 0
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    if circle:
+        radius = scene.bodies[0].radius
+        x = t * speed / radius
+        ax.set_xlabel("T = t U / R")
+        reynolds = 2.0 * radius * speed / scene.viscosity
+        early = np.linspace(0.05, 1.0, 200)
+        ax.plot(early, analytic.collins_dennis_drag(reynolds, early), "k--", lw=1,
+                label="Collins & Dennis (1973) series")
+        reference = analytic.kl95_drag(reynolds)
+        if reference is not None:
+            ax.plot(*reference, "ko", ms=3.5, mfc="none",
+                    label=f"Koumoutsakos & Leonard (1995), Re = {reynolds:.0f}")
+        ax.set_title(f"impulsively started cylinder, Re = U D / nu = {reynolds:.4g}")
+    else:
+        x = t
+        ax.set_xlabel("t")
+        ax.set_title(scene.name)
+    ax.plot(x, cd, "C0-", lw=1.2, label="cd")
+    ax.plot(x, cl, "C1-", lw=1.0, label="cl")
+    # the scale of the run after its first twentieth (the impulsive start's 1 / sqrt(t))
+    settled = np.concatenate((cd[t >= t[-1] / 20], cl[t >= t[-1] / 20])) if t.size else []
+    if len(settled):
+        ax.set_ylim(min(settled.min(), 0.0) - 0.1, 1.3 * max(settled.max(), 0.0) + 0.1)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
     fig.tight_layout()
     _save(fig, path)

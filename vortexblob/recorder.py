@@ -24,7 +24,11 @@ log = logging.getLogger(__name__)
 #: The files and folders a run writes (and `--force` removes, nothing else).
 OUTPUTS = ("summary.json", "diagnostics.csv", "particles.pvd", "particles", "checkpoint.npz",
            "run.json", "error.log", "vorticity.png", "history.png", "profile.png",
-           "trajectories.png")
+           "trajectories.png", "forces.csv", "forces.png")
+
+
+#: The columns of forces.csv (DESIGN section 7).
+FORCE_COLUMNS = ("t", "step", "body", "fx", "fy", "cd", "cl")
 
 
 class OutputError(InputError):
@@ -93,6 +97,8 @@ class Recorder:
         vio.write_pvd(self.out / "particles.pvd", self.entries)
         self.rows.append(sim.diagnostics_row(wall, self.rows[-1] if self.rows else None))
         vio.write_csv(self.out / "diagnostics.csv", self.rows, sim.columns())
+        if sim.walls is not None and sim.forces:
+            vio.write_csv(self.out / "forces.csv", sim.forces, FORCE_COLUMNS)
 
     def checkpoint(self, wall):
         vio.write_checkpoint(self.out / "checkpoint.npz", **self.sim.state(),

@@ -20,6 +20,14 @@ class Registry(dict):
 
         return add
 
+    def typed(self, name: str):
+        """A class decorator: register the class under `name` and set its `type` to it."""
+        def add(cls):
+            cls.type = name
+            return self.register(name)(cls)
+
+        return add
+
     def get(self, name: str):  # type: ignore[override]
         try:
             return self[name]

@@ -148,4 +148,29 @@ def remesh(positions, circulation, spacing, threshold=0.0, kernel="m4p"):
     keep = np.abs(grid) > threshold * peak if threshold > 0 else grid != 0.0
     ii, jj = np.nonzero(keep)
     new_positions = np.column_stack(((ii + i0) * spacing, (jj + j0) * spacing))
-    return new_positions, grid[ii, jj].copy()
+    kept = grid[ii, jj].copy()
+    di, dj = np.nonzero(~keep & (grid != 0.0))
+    if di.size:
+        dropped = np.column_stack(((di + i0) * spacing, (dj + j0) * spacing))
+        kept = restore_moments(new_positions, kept, dropped, grid[di, dj])
+    return new_positions, kept
+
+
+def restore_moments(positions, circulation, dropped_positions, dropped):
+    """`circulation` corrected by w_i (a + b . (x_i - c)), w_i = |Omega_i|, so that it
+    carries the total circulation and first moments (the linear impulse) that the
+    dropped blobs carried as well: population control then keeps both exactly. The
+    angular impulse is not kept (it changes by the dropped blobs' share of it)."""
+    if circulation.size < 3:
+        return circulation
+    w = np.abs(circulation)
+    c = (positions * w[:, None]).sum(axis=0) / w.sum()
+    d = positions - c
+    basis = np.column_stack((np.ones(len(d)), d))          # (N, 3): 1, x - c_x, y - c_y
+    gram = basis.T @ (w[:, None] * basis)
+    lost = np.concatenate(([dropped.sum()], dropped @ (dropped_positions - c)))
+    try:
+        coefficients = np.linalg.solve(gram, lost)
+    except np.linalg.LinAlgError:
+        return circulation
+    return circulation + w * (basis @ coefficients)

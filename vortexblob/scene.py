@@ -14,7 +14,7 @@ from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import Any
 
-from . import biot_savart, diffusion, initial, integrators, remesh
+from . import biot_savart, bodies, diffusion, initial, integrators, remesh
 from .schema import (InputError, SceneError, build, key, non_negative, one_of, positive,
                      unit_interval)
 
@@ -37,6 +37,8 @@ MAX_STEPS = 100_000_000
 class Flow:
     viscosity: float = key(0.0, non_negative)
     freestream: tuple[float, float] = key((0.0, 0.0))
+    #: how the free stream starts with bodies: "impulsive", on from time.start
+    start: str = key("impulsive", one_of("impulsive"))
 
     @property
     def has_freestream(self) -> bool:
@@ -108,6 +110,7 @@ class Scene:
     remesh: Remesh = Remesh()
     velocity: Velocity = Velocity()
     output: Output = Output()
+    bodies: tuple = ()
     description: str = ""
     schema: int = SCHEMA
     source: str = "<scene>"
@@ -129,8 +132,8 @@ class Scene:
                                "description": self.description}
         for f in fields(self):
             value = getattr(self, f.name)
-            if f.name == "vortices":
-                out["vortices"] = [v.to_dict() for v in value]
+            if f.name in ("vortices", "bodies"):
+                out[f.name] = [v.to_dict() for v in value]
             elif hasattr(value, "__dataclass_fields__"):
                 out[f.name] = {g.name: _plain(getattr(value, g.name)) for g in fields(value)}
         return out
@@ -148,7 +151,7 @@ TABLES = {"flow": Flow, "discretization": Discretization, "time": Time,
 
 def from_dict(data: dict, source: str = "<scene>") -> Scene:
     """Build and validate a scene from parsed case-file data."""
-    top = {"schema", "name", "description", "vortices", *TABLES}
+    top = {"schema", "name", "description", "vortices", "bodies", *TABLES}
     unknown = sorted(set(data) - top)
     if unknown:
         raise SceneError(source, "", unknown[0],
@@ -176,22 +179,31 @@ def from_dict(data: dict, source: str = "<scene>") -> Scene:
     if not steps <= MAX_STEPS:
         raise SceneError(source, "time", "dt", f"(end - start) / dt = {steps:.3g} steps "
                          f"is more than {MAX_STEPS:.0e}; use a larger dt")
-    raw = data.get("vortices")
-    if not isinstance(raw, list) or not raw:
-        raise SceneError(source, "vortices", None, "at least one [[vortices]] entry is required")
+    raw_bodies = data.get("bodies", [])
+    if not isinstance(raw_bodies, list):
+        raise SceneError(source, "bodies", None, "must be a list of [[bodies]] tables")
+    body_specs = tuple(bodies.build_body(entry, source, f"bodies[{i}]")
+                       for i, entry in enumerate(raw_bodies))
+    raw = data.get("vortices", [] if body_specs else None)
+    if not isinstance(raw, list) or not (raw or body_specs):
+        raise SceneError(source, "vortices", None, "at least one [[vortices]] entry is required "
+                         "(or a [[bodies]] entry)")
     vortices = tuple(initial.build_element(entry, source, f"vortices[{i}]")
                      for i, entry in enumerate(raw))
     scene = Scene(name=data["name"], description=data.get("description", ""),
-                  vortices=vortices, source=source, **tables)
+                  vortices=vortices, bodies=body_specs, source=source, **tables)
     for i, vortex in enumerate(vortices):
         problem = vortex.check(scene)
         if problem:
             raise SceneError(source, f"vortices[{i}]", problem[0], problem[1])
-    if diffusion.get(scene.scheme).needs_lattice and all(not v.on_lattice() for v in vortices):
+    bodies.check_scene(scene)
+    if vortices and diffusion.get(scene.scheme).needs_lattice and \
+            all(not v.on_lattice() for v in vortices):
         raise SceneError(source, "diffusion", "scheme", "a scene of point vortices alone has no "
                          f"lattice to diffuse onto with scheme {scene.scheme!r}; use "
                          "'core_spreading' or a gaussian vortex")
-    initial.check_lattice(scene)
+    if vortices:
+        initial.check_lattice(scene)
     return scene
 
 

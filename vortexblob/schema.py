@@ -79,6 +79,10 @@ def _convert(value, annotation, source, table, name):
         return value
     if typing.get_origin(annotation) is tuple:
         args = typing.get_args(annotation)
+        if len(args) == 2 and args[1] is Ellipsis:
+            if not isinstance(value, (list, tuple)):
+                raise bad("must be a list")
+            return tuple(_convert(v, args[0], source, table, name) for v in value)
         if not isinstance(value, (list, tuple)) or len(value) != len(args):
             raise bad(f"must be a list of {len(args)} numbers")
         return tuple(_convert(v, a, source, table, name) for v, a in zip(value, args))

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import analytic, biot_savart, diagnostics, diffusion, guards, initial, integrators
+from . import analytic, biot_savart, bodies, diagnostics, diffusion, guards, initial, integrators
 from . import io as vio
 from . import kernels, operators, remesh, theories
 from .blobs import Blobs
@@ -70,23 +70,61 @@ class Simulation:
             else None
         self.step_count, self.time, self.n_steps = 0, scene.time.start, scene.time.steps
         self.timers = Timers()
+        self.walls = self._walls(scene)
         self.plan = guards.preflight(scene, self.scheme, self.integrator, self.blobs,
                                      self.vorticity)
         self.reference = Reference.of(self.blobs)
+        scale = extent = 0.0
+        if self.walls is not None:
+            scale, extent = self.walls.scales()
         self.watch = guards.Watch(self.blobs, self.reference.origin,
                                   scene.discretization.core_radius, self.plan, self.freestream,
-                                  scene.time.start)
+                                  scene.time.start, circulation_scale=scale, extent=extent)
+
+    def _walls(self, scene):
+        """The bodies' walls (None without bodies); initial blobs inside a body moved out."""
+        if not scene.bodies:
+            return None
+        d = scene.discretization
+        walls = bodies.Walls([spec.build(d.spacing) for spec in scene.bodies], d.spacing,
+                             scene.viscosity, scene.time.dt, scene.flow.freestream)
+        if len(self.blobs):
+            positions, circulation = walls.onto_fluid_nodes(self.blobs.positions,
+                                                            self.blobs.circulation)
+            self.blobs = self._lattice_blobs(positions, circulation)
+        #: one row per step: t, step, body, fx, fy, cd, cl (forces.csv)
+        self.forces = []
+        self.last_impulse = bodies.impulse(self.blobs.positions, self.blobs.circulation)
+        return walls
+
+    def _lattice_blobs(self, positions, circulation):
+        d = self.scene.discretization
+        n = circulation.size
+        return Blobs(positions, circulation, np.full(n, d.core_radius), np.full(n, d.spacing ** 2))
 
     # ---- fields ---------------------------------------------------------------
 
     def velocity(self, points=None, blobs=None):
-        """(M, 2) velocity at `points` (None: at the blobs), free stream included."""
+        """(M, 2) velocity at `points` (None: at the blobs), free stream included, and
+        with bodies the velocity of their no-slip sheet (Eq. 38's surface term)."""
         b = self.blobs if blobs is None else blobs
+        if self.walls is None:
+            u = self._blob_velocity(b, points)
+            return u if self.freestream is None else u + self.freestream
+        targets = b.positions if points is None else np.asarray(points, float)
+        with_wall = self._blob_velocity(b, np.vstack((targets, self.walls.quarter_points)))
+        gamma = self.walls.sheet(with_wall[len(targets):])
+        return with_wall[:len(targets)] + self.walls.sheet_velocity(gamma, targets) + \
+            self.walls.freestream
+
+    def _blob_velocity(self, b, points=None):
+        if len(b) == 0:
+            return np.zeros((0 if points is None else len(points), 2))
         v = self.scene.velocity
-        u = biot_savart.velocity(b.positions, b.circulation, b.core_radius, points,
-                                 method=v.method, tolerance=v.tolerance, precision=v.precision,
-                                 spacing=self.scene.discretization.spacing)
-        return u if self.freestream is None else u + self.freestream
+        return biot_savart.velocity(b.positions, b.circulation, b.core_radius, points,
+                                    method=v.method, tolerance=v.tolerance,
+                                    precision=v.precision,
+                                    spacing=self.scene.discretization.spacing)
 
     def vorticity(self, points):
         """(M,) blob vorticity sum_j w(x - x_j) Omega_j (Eq. 44) at (M, 2) points."""
@@ -120,17 +158,42 @@ class Simulation:
         h = (t1 - t0) / substeps
         b = self.blobs
         state = (b.positions, b.circulation, b.core_radius ** 2)
-        for k in range(substeps):
+        for k in range(substeps if len(b) else 0):  # a body's first step starts from none
             state = self.integrator(self._rates, state, t0 + k * h, h)
         b.positions, b.circulation, b.core_radius = state[0], state[1], np.sqrt(state[2])
         b.positions = self.scheme.after_step(b.positions, t1 - t0)
+        if self.walls is not None:
+            b.positions = self.walls.reflect(b.positions)
         self.step_count += 1
         self.time = t1
         self.watch.check(b, self.reference, self.step_count, self.time)
         every = self.scene.remesh.every
-        if every and self.step_count % every == 0 and self.step_count < self.n_steps:
+        if self.walls is not None:
             with self.timers("remesh"):
                 self.remesh()
+            with self.timers("walls"):
+                self._shed(t1 - t0)
+        elif every and self.step_count % every == 0 and self.step_count < self.n_steps:
+            with self.timers("remesh"):
+                self.remesh()
+
+    def _shed(self, dt):
+        """The wall flux of the step: the sheet that cancels the slip of the remeshed blobs
+        leaves the wall onto the fluid nodes; the force is minus the rate of change of the
+        vorticity impulse (rho = 1) over the step."""
+        w, b = self.walls, self.blobs
+        positions, circulation = w.onto_fluid_nodes(b.positions, b.circulation)
+        gamma = w.sheet(self._blob_velocity(self.blobs, w.quarter_points))
+        positions, circulation = w.emit(positions, circulation, gamma)
+        self.blobs = self._lattice_blobs(positions, circulation)
+        impulse = bodies.impulse(positions, circulation)
+        fx, fy = -(impulse - self.last_impulse) / dt
+        self.last_impulse = impulse
+        speed2 = float(np.dot(w.freestream, w.freestream)) or 1.0
+        length = w.reference_length
+        self.forces.append({"t": self.time, "step": self.step_count, "body": w.label,
+                            "fx": fx, "fy": fy, "cd": fx / (0.5 * speed2 * length),
+                            "cl": fy / (0.5 * speed2 * length)})
 
     def remesh(self):
         """Carry the circulations back onto the lattice (remesh.kernel), dropping
@@ -140,8 +203,8 @@ class Simulation:
         positions, circulation = remesh.remesh(b.positions, b.circulation, d.spacing,
                                                d.threshold, self.scene.remesh.kernel)
         n = circulation.size
-        self.blobs = Blobs(positions, circulation, np.full(n, float(b.core_radius.max())),
-                           np.full(n, d.spacing ** 2))
+        core = float(b.core_radius.max()) if len(b) else d.core_radius
+        self.blobs = Blobs(positions, circulation, np.full(n, core), np.full(n, d.spacing ** 2))
 
     # ---- diagnostics ----------------------------------------------------------
 
@@ -187,6 +250,9 @@ class Simulation:
             "advection": {"rotation_per_step": plan.rotation_per_step,
                           "warning_above": guards.ROTATION_WARNING},
             "timers": dict(self.timers),
+            **({} if self.walls is None else {"forces": bodies.force_summary(
+                self.forces, float(np.hypot(*self.walls.freestream)),
+                self.walls.reference_length)}),
         }
 
     # ---- checkpoints ----------------------------------------------------------
@@ -201,7 +267,10 @@ class Simulation:
                 "step": np.int64(self.step_count), "time": np.float64(self.time),
                 "scheme": np.str_(json.dumps(self.scheme.state())), "origin": ref.origin,
                 "initial_invariants": np.str_(json.dumps(ref.invariants)),
-                "scales": np.str_(json.dumps(ref.scales))}
+                "scales": np.str_(json.dumps(ref.scales)),
+                **({} if self.walls is None else
+                   {"forces": np.str_(json.dumps(self.forces)),
+                    "last_impulse": self.last_impulse})}
 
     def restore(self, state: dict):
         import json
@@ -214,6 +283,9 @@ class Simulation:
         self.reference = Reference(state["origin"].copy(),
                                    json.loads(str(state["initial_invariants"])),
                                    json.loads(str(state["scales"])))
+        if self.walls is not None:
+            self.forces = json.loads(str(state["forces"]))
+            self.last_impulse = state["last_impulse"].copy()
 
     # ---- the run --------------------------------------------------------------
 

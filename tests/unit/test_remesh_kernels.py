@@ -70,3 +70,21 @@ def test_interpolate_reproduces_cubics_with_lambda42_and_quadratics_with_m4p(rng
         got = remesh.interpolate(grid, -20, -20, points, h, name)
         assert got == pytest.approx(points[:, 0] ** degree + 0.5 * points[:, 1] ** degree,
                                     abs=1e-12)
+
+
+@pytest.mark.parametrize("kernel", ["m4p", "lambda42"])
+@pytest.mark.parametrize("threshold", [1e-10, 1e-6, 1e-3])
+def test_population_control_keeps_circulation_and_linear_impulse(kernel, threshold):
+    """Dropping the blobs below threshold x peak moves their circulation and first moments
+    onto the kept blobs: both exact to round-off (1e-13 of sum |Omega| times the extent),
+    while the blob count falls."""
+    rng = np.random.default_rng(1)
+    p = rng.normal(size=(4000, 2)) * 0.3 + np.array([3.0, -2.0])
+    g = np.exp(-((p - [3.0, -2.0]) ** 2).sum(axis=1) / 0.05) * rng.uniform(0.5, 1.5, 4000)
+    q, c = remesh.remesh(p, g, 0.02, threshold, kernel)
+    _, everything = remesh.remesh(p, g, 0.02, 0.0, kernel)
+    assert c.size < everything.size
+    scale = np.abs(g).sum() * 4.0
+    assert abs(c.sum() - g.sum()) < 1e-13 * scale
+    assert abs(c @ q[:, 0] - g @ p[:, 0]) < 1e-13 * scale
+    assert abs(c @ q[:, 1] - g @ p[:, 1]) < 1e-13 * scale

@@ -1,0 +1,61 @@
+"""The impulsively started cylinder's drag against the published curves, from the
+forces.csv of runs of cases/cylinder_re550.toml (or cylinder_re3000.toml).
+
+    python scripts/cylinder_checks.py RUN_DIR [RUN_DIR ...]
+
+For each run: the Reynolds number, blobs and wall time (summary.json), the minimum of cd
+after T = 0.2 and where, the peak after it and where, cd(5), the relative RMS deviation
+from the digitised KL95 curve at its points in 0.1 <= T <= min(7, the run's end), and the
+largest deviation from the Collins-Dennis series over 0.1 <= T <= 0.45.
+"""
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from vortexblob import analytic, io
+
+
+def checks(run: Path) -> dict:
+    info = json.loads((run / "run.json").read_text())["scene"]
+    summary = json.loads((run / "summary.json").read_text())
+    body = info["bodies"][0]
+    speed = float(np.hypot(*info["flow"]["freestream"]))
+    radius = body["radius"]
+    reynolds = 2.0 * radius * speed / info["flow"]["viscosity"]
+    rows = io.read_csv(run / "forces.csv")[1:]
+    T = np.array([float(r["t"]) for r in rows]) * speed / radius
+    cd = np.array([float(r["cd"]) for r in rows])
+    late = T >= 0.2
+    i = np.flatnonzero(late)[np.argmin(cd[late])]
+    after = T >= T[i]
+    j = np.flatnonzero(after)[np.argmax(cd[after])]
+    out = {"Re": reynolds, "spacing": info["discretization"]["spacing"],
+           "dt": info["time"]["dt"], "blobs": summary["n_blobs"],
+           "wall_s": summary["wall_seconds"], "min": cd[i], "T_min": T[i], "peak": cd[j],
+           "T_peak": T[j], "cd_5": float(np.interp(5.0, T, cd)) if T[-1] >= 5 else None}
+    early = (T >= 0.1 - 1e-9) & (T <= 0.45 + 1e-9)
+    out["collins_dennis_max_dev"] = float(np.abs(
+        cd[early] / analytic.collins_dennis_drag(reynolds, T[early]) - 1).max())
+    reference = analytic.kl95_drag(reynolds)
+    if reference is not None:
+        kt, kc = reference
+        keep = (kt >= 0.1) & (kt <= min(7.0, T[-1]))
+        out["kl95_rms_dev"] = float(np.sqrt(np.mean((np.interp(kt[keep], T, cd) / kc[keep]
+                                                      - 1.0) ** 2)))
+    return out
+
+
+def main(paths):
+    rows = [checks(Path(p)) for p in paths]
+    keys = list(rows[0])
+    print("| " + " | ".join(keys) + " |")
+    print("|" + "---|" * len(keys))
+    for r in rows:
+        print("| " + " | ".join("" if r[k] is None else f"{r[k]:.4g}" for k in keys) + " |")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

@@ -1,0 +1,184 @@
+"""Bodies: the panel sheet against potential flow, the wall flux, keeping blobs outside,
+and the bad input of [[bodies]]."""
+
+import math
+
+import numpy as np
+import pytest
+
+from vortexblob import bodies, scene as sc
+
+UNIFORM = np.array([1.0, 0.0])
+
+
+def potential_sheet(body):
+    """The sheet of a body in the uniform stream U = (1, 0), and its panels."""
+    panels = bodies.Panels.of([body])
+    solver = bodies.SheetSolver(panels)
+    return solver.solve(solver.psi_from_flux(np.zeros((2 * len(panels), 2)), UNIFORM)), panels
+
+
+def circle_sheet_error(n):
+    gamma, panels = potential_sheet(bodies.circle(panels=n))
+    m = panels.midpoints
+    return np.abs(gamma + 2.0 * np.sin(np.arctan2(m[:, 1], m[:, 0]))).max()
+
+
+def test_circle_sheet_is_the_potential_surface_speed_at_second_order():
+    """gamma = -2 U sin(theta): the surface speed 2 U |sin theta| to 1e-3 from 100 panels
+    (3.3e-4 measured), converging at second order in the panel count."""
+    errors = [circle_sheet_error(n) for n in (100, 200, 400)]
+    assert errors[0] < 1e-3
+    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert np.all(orders > 1.9)
+
+
+def test_no_flow_inside_the_circle_and_through_its_wall():
+    gamma, panels = potential_sheet(bodies.circle(panels=400))
+    rng = np.random.default_rng(0)
+    r, theta = np.sqrt(rng.uniform(0, 0.9 ** 2, 500)), rng.uniform(0, 2 * np.pi, 500)
+    inside = np.column_stack((r * np.cos(theta), r * np.sin(theta)))
+    u = UNIFORM + bodies.sheet_velocity(panels, gamma, inside)
+    assert np.abs(u).max() < 1e-4
+    # the flux through each panel, by Gauss quadrature just outside it, against U L
+    nodes, weights = np.polynomial.legendre.leggauss(6)
+    flux = np.zeros(len(panels))
+    for s, w in zip(nodes, weights):
+        x = panels.at(0.5 * (s + 1.0)) + 1e-9 * panels.normals
+        v = UNIFORM + bodies.sheet_velocity(panels, gamma, x)
+        flux += 0.5 * w * panels.length * (v * panels.normals).sum(axis=1)
+    assert np.abs(flux).max() < 1e-3 * panels.length.max()
+
+
+def test_sheet_far_field_is_the_doublet_of_potential_flow():
+    """Outside the circle the sheet's velocity is the doublet -(cos 2 theta, sin 2 theta)
+    / r^2; the Laurent series beyond 1.25 R agrees with the panel sums."""
+    gamma, panels = potential_sheet(bodies.circle(panels=400))
+    rng = np.random.default_rng(1)
+    t = rng.uniform(-3, 3, (4000, 2))
+    r = np.hypot(*t.T)
+    t = t[r > 1.1]
+    r, theta = np.hypot(*t.T), np.arctan2(t[:, 1], t[:, 0])
+    exact = -np.column_stack((np.cos(2 * theta), np.sin(2 * theta))) / r[:, None] ** 2
+    sums = bodies.sheet_velocity(panels, gamma, t)
+    series = bodies.sheet_velocity(panels, gamma, t, [np.zeros(2)], [1.0])
+    assert np.abs(sums - exact).max() < 1e-4
+    assert np.abs(series - sums).max() < 1e-12
+
+
+def test_ellipse_sheet_matches_its_potential_flow():
+    """Flow along the major axis a of an ellipse: surface speed U (a + b) sin(eta) /
+    sqrt(a^2 sin^2 eta + b^2 cos^2 eta) at the parametric angle eta."""
+    a, b = 1.0, 0.5
+    gamma, panels = potential_sheet(bodies.ellipse(semi_axes=(a, b), panels=400))
+    m = panels.midpoints
+    eta = np.arctan2(m[:, 1] / b, m[:, 0] / a)
+    speed = (a + b) * np.abs(np.sin(eta)) / np.sqrt(a ** 2 * np.sin(eta) ** 2
+                                                     + b ** 2 * np.cos(eta) ** 2)
+    assert np.abs(np.abs(gamma) - speed).max() < 2e-3
+
+
+@pytest.mark.parametrize("body", [bodies.circle(spacing=0.02),
+                                  bodies.naca4("0012", 1.0, 10.0, spacing=0.01),
+                                  bodies.polygon([[0, 0], [1, 0], [1, 1], [0, 1]], spacing=0.05)])
+def test_shapes_are_counter_clockwise_closed_and_contain_their_inside(body):
+    assert body.area > 0
+    c = body.nodes.mean(axis=0)
+    assert body.contains([c])[0]
+    assert not body.contains(body.nodes.max(axis=0) + 0.1)[0]
+
+
+def test_naca_section_has_its_thickness_and_chord():
+    body = bodies.naca4("0012", chord=2.0, angle=0.0, panels=400)
+    x, y = body.nodes.T
+    assert np.ptp(x) == pytest.approx(2.0, rel=1e-3)
+    assert np.ptp(y) == pytest.approx(0.12 * 2.0, rel=1e-2)
+
+
+def test_wall_flux_weights_keep_the_circulation_and_stay_outside():
+    walls = bodies.Walls([bodies.circle(spacing=0.02)], 0.02, 0.002, 0.01, UNIFORM)
+    nodes, weights = walls.emission()
+    assert np.allclose(np.asarray(weights.sum(axis=0)).ravel(), 1.0, atol=1e-14)
+    assert (weights.data >= 0).all() and weights.shape == (len(nodes), len(walls.panels))
+    assert not walls.inside(nodes).any()
+    assert np.hypot(*nodes.T).max() < 1.0 + walls.reach + 2 * 0.02
+    gamma = np.random.default_rng(2).normal(size=len(walls.panels))
+    _, shed = walls.emit(np.zeros((0, 2)), np.zeros(0), gamma)
+    assert shed.sum() == pytest.approx(np.dot(gamma, walls.panels.length), abs=1e-13)
+
+
+def test_blobs_inside_are_put_back_with_their_circulation():
+    walls = bodies.Walls([bodies.circle(spacing=0.02)], 0.02, 0.002, 0.01, UNIFORM)
+    rng = np.random.default_rng(3)
+    p = rng.uniform(-1.2, 1.2, (3000, 2))
+    g = rng.normal(size=3000)
+    reflected = walls.reflect(p)
+    assert not walls.inside(reflected).any()
+    inside = walls.inside(p)
+    # mirrored across the wall: as far outside as it was inside
+    depth = 1.0 - np.hypot(*p[inside].T)
+    assert np.allclose(np.hypot(*reflected[inside].T) - 1.0, depth, atol=2e-3)
+    nodes = np.rint(p / 0.02) * 0.02
+    q, c = walls.onto_fluid_nodes(nodes, g)
+    assert not walls.inside(q).any()
+    assert c.sum() == pytest.approx(g.sum(), abs=1e-12)
+
+
+BASE = {"name": "b", "flow": {"viscosity": 0.01, "freestream": [1.0, 0.0]},
+        "bodies": [{"type": "circle", "radius": 1.0}],
+        "discretization": {"spacing": 0.05}, "time": {"end": 0.1, "dt": 0.01},
+        "diffusion": {"scheme": "pse"}, "remesh": {"every": 1}}
+
+
+def with_(**changes):
+    import copy
+
+    d = copy.deepcopy(BASE)
+    for dotted, value in changes.items():
+        table, _, k = dotted.partition("__")
+        if k:
+            d.setdefault(table, {})[k] = value
+        else:
+            d[table] = value
+    return d
+
+
+@pytest.mark.parametrize("changes, table, key", [
+    ({"bodies": [{"type": "circle", "radius": 1.0},
+                 {"type": "circle", "radius": 0.5, "center": [1.2, 0.0]}]}, "bodies[1]", None),
+    ({"bodies": [{"type": "polygon", "points": [[0, 0], [0, 1], [1, 1], [1, 0]]}]},
+     "bodies[0]", "points"),
+    ({"bodies": [{"type": "polygon", "points": [[0, 0], [1, 1], [1, 0], [0, 1]]}]},
+     "bodies[0]", "points"),
+    ({"bodies": [{"type": "circle", "radius": 1.0, "panels": 20}]}, "bodies[0]", "panels"),
+    ({"vortices": [{"type": "gaussian", "circulation": 1.0, "core_radius": 0.1,
+                   "center": [0.2, 0.0]}]},
+     "vortices[0]", "center"),
+    ({"diffusion__scheme": "sph"}, "diffusion", "scheme"),
+    ({"remesh__every": 2}, "remesh", "every"),
+    ({"flow__viscosity": 0.0}, "flow", "viscosity"),
+    ({"bodies": [{"type": "naca4", "code": "12"}]}, "bodies[0]", "code"),
+    ({"bodies": [{"type": "sphere"}]}, "bodies[0]", "type"),
+])
+def test_bad_bodies_are_refused_naming_the_key(changes, table, key):
+    with pytest.raises(sc.SceneError) as err:
+        sc.from_dict(with_(**changes))
+    assert (err.value.table, err.value.key) == (table, key)
+
+
+def test_a_scene_with_bodies_needs_no_vortices_and_round_trips():
+    scene = sc.from_dict(BASE)
+    assert scene.vortices == () and scene.bodies[0].radius == 1.0
+    assert sc.from_dict(scene.to_dict()) == scene
+    poly = with_(bodies=[{"type": "polygon", "points": [[2, 0], [3, 0], [3, 1]]}])
+    assert sc.from_dict(sc.from_dict(poly).to_dict()).bodies[0].points[2] == (3.0, 1.0)
+
+
+def test_collins_dennis_series_leading_order():
+    from vortexblob.analytic import collins_dennis_drag
+
+    # at small T the series is 4 sqrt(2 pi / (Re T)) (Bar-Lev & Yang 1975)
+    for re in (550, 3000):
+        T = 1e-4
+        assert collins_dennis_drag(re, T) == pytest.approx(4 * math.sqrt(2 * math.pi / (re * T)),
+                                                           rel=2e-3)

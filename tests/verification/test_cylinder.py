@@ -1,0 +1,91 @@
+"""The impulsively started circular cylinder: the no-slip wall, its circulation, and the
+early drag against the Collins-Dennis series."""
+
+import numpy as np
+import pytest
+
+from vortexblob import Simulation, analytic, scene as sc
+from vortexblob.scene import load_case
+from tests.helpers import ROOT
+
+CASE = ROOT / "cases" / "cylinder_re550.toml"
+
+
+def cylinder(reynolds, spacing, end, dt=0.01, **extra):
+    overrides = {"flow.viscosity": 2.0 / reynolds, "discretization.spacing": spacing,
+                 "time.end": end, "time.dt": dt, **extra}
+    return load_case(CASE, overrides)
+
+
+def test_wall_keeps_total_circulation_zero_and_blobs_outside():
+    """A coarse cylinder at Re = 100: every step the sheet leaves the wall as blob
+    circulation summing to zero (to 1e-10 of sum |Omega|), and no blob ends a step inside
+    the body; the drag is positive and the lift zero by symmetry (to round-off of the
+    lattice velocity's error)."""
+    sim = Simulation(cylinder(100, 0.04, 0.3, dt=0.02))
+    for _ in range(sim.n_steps):
+        sim.advance()
+        b = sim.blobs
+        assert abs(b.circulation.sum()) < 1e-10 * np.abs(b.circulation).sum()
+        assert not sim.walls.inside(b.positions).any()
+    cd = np.array([r["cd"] for r in sim.forces[1:]])
+    cl = np.array([r["cl"] for r in sim.forces[1:]])
+    assert len(sim.forces) == sim.n_steps
+    assert (cd > 0).all() and np.abs(cl).max() < 1e-3 * cd.min()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("reynolds, spacing, bound", [(550, 0.0085, 0.03), (1000, 0.0063, 0.05)])
+def test_early_drag_follows_the_collins_dennis_series(reynolds, spacing, bound):
+    """0.1 <= T <= 0.45 at the case's spacing rule h = D / (10 sqrt(Re)): within 3 % at
+    Re = 550 (0.3 % measured) and 5 % at Re = 1000."""
+    sim = Simulation(cylinder(reynolds, spacing, 0.45))
+    sim.run()
+    T = np.array([r["t"] for r in sim.forces])
+    cd = np.array([r["cd"] for r in sim.forces])
+    keep = (T >= 0.1 - 1e-9) & (T <= 0.45 + 1e-9)
+    deviation = cd[keep] / analytic.collins_dennis_drag(reynolds, T[keep]) - 1.0
+    assert np.abs(deviation).max() < bound
+
+
+def test_case_overrides_keep_a_valid_scene():
+    """Outside checks set flow.viscosity, discretization.spacing and time.end."""
+    for re in (100, 1000, 3000):
+        scene = cylinder(re, 2.0 / (10 * np.sqrt(re)), 1.0)
+        assert scene.bodies[0].radius == 1.0
+    with pytest.raises(sc.SceneError):
+        cylinder(550, 0.0085, 1.0, **{"diffusion.scheme": "sph"})
+
+
+def test_restart_continues_the_forces_exactly():
+    scene = cylinder(100, 0.05, 0.12, dt=0.02)
+    whole = Simulation(scene)
+    for _ in range(6):
+        whole.advance()
+    first = Simulation(scene)
+    for _ in range(3):
+        first.advance()
+    state = {k: np.asarray(v) for k, v in first.state().items()}
+    resumed = Simulation(scene)
+    resumed.restore(state)
+    for _ in range(3):
+        resumed.advance()
+    assert resumed.forces == whole.forces
+    assert np.array_equal(resumed.blobs.circulation, whole.blobs.circulation)
+
+
+def test_cli_writes_the_force_outputs(tmp_path):
+    from tests.helpers import vortexblob
+
+    out = tmp_path / "cyl"
+    result = vortexblob("run", str(CASE), "--out", str(out), "--set", "time.end=0.1",
+                        "--set", "discretization.spacing=0.04", "--set", "time.dt=0.02",
+                        "--set", "flow.viscosity=0.02")
+    assert result.returncode == 0, result.stderr
+    lines = (out / "forces.csv").read_text().splitlines()
+    assert lines[0] == "t,step,body,fx,fy,cd,cl" and len(lines) == 1 + 5
+    import json
+
+    forces = json.loads((out / "summary.json").read_text())["forces"]["0"]
+    assert forces["cd"]["min"] > 0 and forces["strouhal"] is None
+    assert (out / "forces.png").stat().st_size > 0
