@@ -298,6 +298,9 @@ def velocity(positions, circulation, core_radius, targets=None, method="auto", t
     gamma = np.ascontiguousarray(np.broadcast_to(np.asarray(circulation, np.float64), (n,)))
     sigma = np.ascontiguousarray(np.broadcast_to(np.asarray(core_radius, np.float64), (n,)))
     chosen = choose_method(method, n, tolerance, spacing, sigma, positions)
+    if precision == "float32" and chosen != "direct":
+        raise ValueError(f"precision float32 is for the direct sum; method {method!r} chose "
+                         f"{chosen!r}")
     if chosen != "direct" and not 0.0 < tolerance < 1.0:
         raise ValueError(f"tolerance must be in (0, 1), got {tolerance}")
     if chosen == "mesh":

@@ -88,6 +88,11 @@ def cmd_study(args):
         raise InputError(f"{out / 'results.csv'}: nothing to plot; run the study first")
     st.plot(out)
     print(f"wrote {out}")
+    if not args.plot_only and counts["failed"]:
+        # unstable and refused points are results of the study; a crashed one is a bug
+        print(f"{counts['failed']} point(s) failed: see the message column of results.csv",
+              file=sys.stderr)
+        return EXIT_INTERNAL
     return EXIT_OK
 
 

@@ -131,6 +131,17 @@ class GaussianElement(Element):
     def deconvolved_exactly(self) -> bool:
         return True
 
+    def initialization(self, scene) -> str:
+        """How the element's blobs were made (summary.json): what `exact` gave here."""
+        if not self.on_lattice():
+            return "one blob at the centre"
+        if scene.discretization.initialization != "exact":
+            return "sampled"
+        sigma = scene.discretization.core_radius
+        if self.core2(scene) >= DECONVOLVE_MIN * sigma * sigma:
+            return "exact: the core deconvolved, r_c^2 - 2 sigma^2"
+        return "sampled: the core is under sqrt(3) sigma, too narrow to deconvolve"
+
 
 @_element("lamb_oseen")
 @dataclass(frozen=True, kw_only=True)
@@ -274,6 +285,11 @@ class EllipticPatch(Element):
     @property
     def deconvolved_exactly(self) -> bool:
         return False
+
+    def initialization(self, scene) -> str:
+        if scene.discretization.initialization != "exact":
+            return "sampled"
+        return f"sampled, then {DECONVOLUTION_ITERATIONS} deconvolution iterations"
 
 
 def build_element(entry, source: str, where: str):

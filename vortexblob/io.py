@@ -21,6 +21,12 @@ DIAGNOSTIC_COLUMNS = ("t", "step", "n_blobs", "circulation", "impulse_x", "impul
                       "angular_impulse", "enstrophy", "error_l2", "error_linf", "wall_seconds")
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 @contextmanager
 def atomic_path(path):
     """Yield a temporary path beside `path`; rename it onto `path` if the block succeeds."""
@@ -29,6 +35,7 @@ def atomic_path(path):
     os.close(fd)
     try:
         yield Path(tmp)
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the file the user's mode
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

@@ -56,9 +56,9 @@ class Recorder:
         self.resumed = False
         self.scene_key = json.dumps(sim.scene.to_dict(), sort_keys=True)
         prepare_folder(out, sim.scene, resume, force)
-        (out / "particles").mkdir(parents=True, exist_ok=True)
         if resume:
             self._resume()
+        (out / "particles").mkdir(parents=True, exist_ok=True)
         vio.write_json(out / "run.json", run_info(sim.scene))
 
     def _resume(self):

@@ -196,6 +196,11 @@ def from_dict(data: dict, source: str = "<scene>") -> Scene:
         problem = vortex.check(scene)
         if problem:
             raise SceneError(source, f"vortices[{i}]", problem[0], problem[1])
+    v = scene.velocity
+    if v.precision == "float32" and v.method != "direct":
+        raise SceneError(source, "velocity", "precision", "float32 is the direct sum's "
+                         f"storage; with method {v.method!r} it would be ignored: set "
+                         "velocity.method = \"direct\" or precision = \"float64\"")
     bodies.check_scene(scene)
     if vortices and diffusion.get(scene.scheme).needs_lattice and \
             all(not v.on_lattice() for v in vortices):

@@ -249,6 +249,8 @@ class Simulation:
                           "limit": plan.diffusion_limit, "substeps": plan.substeps},
             "advection": {"rotation_per_step": plan.rotation_per_step,
                           "warning_above": guards.ROTATION_WARNING},
+            "initialization": {"asked": s.discretization.initialization,
+                               "vortices": [v.initialization(s) for v in s.vortices]},
             "timers": dict(self.timers),
             **({} if self.walls is None else {"forces": bodies.force_summary(
                 self.forces, float(np.hypot(*self.walls.freestream)),

@@ -113,6 +113,23 @@ def test_corrupt_and_foreign_checkpoints_are_refused(tmp_path, uninterrupted):
     assert result.returncode == 2 and "another case" in result.stderr
     result = vortexblob("run", CASES / "lamb_oseen.toml", "--out", tmp_path / "none", "--resume")
     assert result.returncode == 2 and "no checkpoint" in result.stderr
+    assert not (tmp_path / "none").exists()
+    (tmp_path / "empty").mkdir()
+    result = vortexblob("run", CASES / "lamb_oseen.toml", "--out", tmp_path / "empty",
+                        "--resume")
+    assert result.returncode == 2 and not any((tmp_path / "empty").iterdir())
+
+
+def test_outputs_take_the_users_umask(uninterrupted):
+    """Files are written through a temporary file (mode 0600) and renamed: they get
+    0666 less the umask, 0644 under the usual 022 (the test runs under whatever umask the
+    machine has and checks that rule)."""
+    import os
+
+    mask = os.umask(0)
+    os.umask(mask)
+    for name in ("summary.json", "diagnostics.csv", "run.json", "checkpoint.npz"):
+        assert (uninterrupted / name).stat().st_mode & 0o777 == 0o666 & ~mask, name
 
 
 # ---- extremes ------------------------------------------------------------------

@@ -121,3 +121,15 @@ def test_shipped_studies_are_valid(path):
     from vortexblob.study import load_study
 
     assert len(load_study(path).points()) >= 4
+
+
+@pytest.mark.parametrize("statuses, code", [(("ok", "unstable", "refused"), 0),
+                                            (("ok", "failed"), 1)])
+def test_a_crashed_point_makes_the_study_exit_1(tmp_path, study_file, monkeypatch, statuses,
+                                                code):
+    """Unstable and refused points are results; a point that crashed is a bug (exit 1)."""
+    from vortexblob import cli, study as st
+
+    monkeypatch.setattr(st, "run", lambda *a, **k: [{"status": s} for s in statuses])
+    monkeypatch.setattr(st, "plot", lambda out: None)
+    assert cli.main(["study", str(study_file), "--out", str(tmp_path / "s")]) == code

@@ -118,3 +118,18 @@ def test_exact_initialisation_samples_where_the_deconvolved_core_would_be_narrow
     assert "sampling the field instead" in caplog.text
     # sampled: the blob field has core r_c^2 + 2 sigma^2, an O(sigma^2) error
     assert narrow.errors()["l2"] > 1e-2
+
+
+def test_initialization_says_what_exact_gave():
+    """An exact initialisation deconvolves a wide enough Gaussian core and samples a narrow
+    one: summary.json says which, not only the log."""
+    from tests.helpers import lamb_oseen_scene
+
+    wide = lamb_oseen_scene(h=0.05, start=1.0, nu=0.01)
+    narrow = lamb_oseen_scene(h=0.2, start=0.1, nu=0.01)
+    assert [v.initialization(wide) for v in wide.vortices][0].startswith("exact")
+    assert [v.initialization(narrow) for v in narrow.vortices][0].startswith("sampled")
+    from vortexblob import Simulation
+
+    summary = Simulation(wide).summary(0.0)
+    assert summary["initialization"]["asked"] == "exact"

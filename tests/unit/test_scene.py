@@ -53,6 +53,7 @@ def test_defaults_and_effective_scheme(tmp_path):
     (("[time]", "[diffusion]\nscheme = \"magic\"\n[time]"), "diffusion", "scheme"),
     (("[time]", "[output]\nevery = 0\n[time]"), "output", "every"),
     (("[time]", "[remesh]\nevery = -1\n[time]"), "remesh", "every"),
+    (("[time]", "[velocity]\nprecision = \"float32\"\n[time]"), "velocity", "precision"),
 ])
 def test_bad_values_name_file_table_and_key(tmp_path, edit, table, key):
     path = case(tmp_path, GOOD.replace(*edit))

@@ -89,3 +89,22 @@ def test_cli_writes_the_force_outputs(tmp_path):
     forces = json.loads((out / "summary.json").read_text())["forces"]["0"]
     assert forces["cd"]["min"] > 0 and forces["strouhal"] is None
     assert (out / "forces.png").stat().st_size > 0
+
+
+def test_two_bodies_share_one_total_force_row():
+    """Two circles side by side: each sheet carries zero circulation, the total stays zero,
+    and forces.csv has one row per step for body "all"."""
+    data = load_case(CASE).to_dict()
+    data["bodies"] = [{"type": "circle", "center": [0.0, 1.5], "radius": 0.5},
+                      {"type": "circle", "center": [0.0, -1.5], "radius": 0.5}]
+    data["discretization"]["spacing"] = 0.04
+    data["time"].update(end=0.1, dt=0.02)
+    data["flow"]["viscosity"] = 0.01
+    sim = Simulation(sc.from_dict(data))
+    sim.run()
+    assert {r["body"] for r in sim.forces} == {"all"} and len(sim.forces) == 5
+    b = sim.blobs
+    assert abs(b.circulation.sum()) < 1e-10 * np.abs(b.circulation).sum()
+    assert not sim.walls.inside(b.positions).any()
+    # symmetric about y = 0: no net lift, drag on both
+    assert sim.forces[-1]["cd"] > 0 and abs(sim.forces[-1]["cl"]) < 1e-3 * sim.forces[-1]["cd"]
