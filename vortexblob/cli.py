@@ -40,6 +40,8 @@ def _parser():
                        help="one benchmark: the methods and full steps, or the lattice method")
     plot = sub.add_parser("plot", help="redraw every figure of a run from its stored files")
     plot.add_argument("run_dir", help="a run's output folder (finished or interrupted)")
+    plot.add_argument("--movie", action="store_true",
+                      help="also vorticity.gif (and .mp4 with ffmpeg), a frame per snapshot")
     paper = sub.add_parser("paper1d", help="the paper's 1D studies: tables, figures, REPORT.md")
     paper.add_argument("--out", default="runs/paper1d", help="output folder (default runs/paper1d)")
     paper.add_argument("--workers", type=int, help="processes for the initial-value problems "
@@ -68,6 +70,8 @@ def cmd_plot(args):
     if missing:
         raise InputError(f"{out}: not a run folder (no {', '.join(missing)})")
     written = plotting.run_figures(out)
+    if args.movie:
+        written += plotting.movie(out)
     print(f"wrote {', '.join(written)} in {out}")
     return EXIT_OK
 

@@ -87,12 +87,14 @@ def probe_grid(center, core_radius, points=PROBE_POINTS, half_width=PROBE_HALF_W
 def relative_errors(approx, exact) -> dict:
     """Relative L2 and Linf errors of `approx` against `exact`; None where the exact
     values are all zero (underflowed), since no relative error is defined there."""
-    diff = approx - exact
-    if not np.abs(exact).max(initial=0.0) > 0.0:
+    peak = np.abs(exact).max(initial=0.0)
+    if not peak > 0.0:
         return {"l2": None, "linf": None}
+    diff = (approx - exact) / peak  # scaled, so that huge fields do not overflow the squares
+    scaled = exact / peak
     return {
-        "l2": float(np.sqrt((diff ** 2).sum() / (exact ** 2).sum())),
-        "linf": float(np.abs(diff).max() / np.abs(exact).max()),
+        "l2": float(np.sqrt((diff ** 2).sum() / (scaled ** 2).sum())),
+        "linf": float(np.abs(diff).max()),
     }
 
 

@@ -265,3 +265,81 @@ def forces_figure(plt, run, csv_path, path):
     ax.legend(fontsize=8)
     fig.tight_layout()
     _save(fig, path)
+
+
+#: Frames of `vortexblob plot --movie` drawn from particle snapshots use this many grid
+#: points a side.
+MOVIE_GRID = 161
+
+
+def movie(out: Path, fps=6) -> list:
+    """vorticity.gif (and vorticity.mp4 where ffmpeg is found): one frame per snapshot,
+    from fields.pvd when the run wrote fields, else the blob field of each particle
+    snapshot on one window; one colour scale for every frame, the time in the title,
+    bodies drawn. From the stored files alone."""
+    from matplotlib import animation
+
+    from . import fields, io
+
+    out = Path(out)
+    run = StoredRun(out)
+    frames = []
+    if (out / "fields.pvd").exists():
+        from scipy.interpolate import RegularGridInterpolator
+
+        stored = [(t, *fields.read(out / name)) for t, name in io.read_pvd(out / "fields.pvd")]
+        # the automatic extent grows with the blobs: every frame on the largest grid
+        _, xs, ys, _ = max(stored, key=lambda f: len(f[1]) * len(f[2]))
+        gy, gx = np.meshgrid(ys, xs, indexing="ij")
+        for t, fx, fy, data in stored:
+            omega = data["vorticity"]
+            if omega.shape != gx.shape or not (np.array_equal(fx, xs) and np.array_equal(fy, ys)):
+                omega = RegularGridInterpolator((fy, fx), omega, bounds_error=False,
+                                                fill_value=0.0)((gy, gx))
+            frames.append((t, xs, ys, omega))
+    else:
+        center, half = _field_window(run)
+        s = np.linspace(-half, half, MOVIE_GRID)
+        gx, gy = np.meshgrid(center[0] + s, center[1] + s, indexing="xy")
+        grid = np.column_stack((gx.ravel(), gy.ravel()))
+        for t, name in io.read_pvd(out / "particles.pvd"):
+            run.blobs = run._blobs(out / name)
+            omega = run.vorticity(grid) if len(run.blobs) else np.zeros(len(grid))
+            frames.append((t, center[0] + s, center[1] + s, omega.reshape(gx.shape)))
+    values = np.concatenate([np.abs(f[3]).ravel() for f in frames])
+    top = float(np.percentile(values, 99.5) if run.scene.bodies else values.max()) or 1.0
+    plt = _pyplot()
+    written = []
+    try:
+        fig, ax = plt.subplots(figsize=(6.4, 5.0))
+        t0, xs, ys, omega = frames[0]
+        image = ax.pcolormesh(xs, ys, omega, shading="auto", cmap="RdBu_r", vmin=-top,
+                              vmax=top)
+        fig.colorbar(image, ax=ax, label="vorticity")
+        for spec in run.scene.bodies:
+            body = spec.build(run.scene.discretization.spacing)
+            ax.fill(*body.nodes.T, color="0.6", zorder=3)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x")
+        ax.set_ylabel("y")
+        title = ax.set_title("")
+
+        def draw(k):
+            t, xs, ys, omega = frames[k]
+            image.set_array(omega.ravel())
+            title.set_text(f"{run.scene.name}: vorticity, t = {t:.4g}")
+            return image, title
+
+        clip = animation.FuncAnimation(fig, draw, frames=len(frames), blit=False)
+        from .io import atomic_path
+
+        with atomic_path(out / "vorticity.gif") as tmp:
+            clip.save(tmp, writer=animation.PillowWriter(fps=fps))
+        written.append("vorticity.gif")
+        if animation.FFMpegWriter.isAvailable():
+            with atomic_path(out / "vorticity.mp4") as tmp:
+                clip.save(tmp, writer=animation.FFMpegWriter(fps=fps))
+            written.append("vorticity.mp4")
+    finally:
+        plt.close("all")
+    return written

@@ -24,7 +24,8 @@ log = logging.getLogger(__name__)
 #: The files and folders a run writes (and `--force` removes, nothing else).
 OUTPUTS = ("summary.json", "diagnostics.csv", "particles.pvd", "particles", "checkpoint.npz",
            "run.json", "error.log", "vorticity.png", "history.png", "profile.png",
-           "trajectories.png", "forces.csv", "forces.png")
+           "trajectories.png", "forces.csv", "forces.png", "fields", "fields.pvd",
+           "bodies.vtu", "vorticity.gif", "vorticity.mp4")
 
 
 #: The columns of forces.csv (DESIGN section 7).
@@ -51,7 +52,7 @@ class Recorder:
 
     def __init__(self, sim, out: Path, resume: bool, force: bool):
         self.sim, self.out = sim, out
-        self.rows, self.entries = [], []
+        self.rows, self.entries, self.field_entries = [], [], []
         self.wall_before = 0.0
         self.resumed = False
         self.scene_key = json.dumps(sim.scene.to_dict(), sort_keys=True)
@@ -59,6 +60,12 @@ class Recorder:
         if resume:
             self._resume()
         (out / "particles").mkdir(parents=True, exist_ok=True)
+        if sim.scene.output.field_spacing > 0:
+            (out / "fields").mkdir(exist_ok=True)
+        if sim.walls is not None:
+            from . import fields
+
+            fields.write_bodies(out / "bodies.vtu", sim.walls.bodies)
         vio.write_json(out / "run.json", run_info(sim.scene))
 
     def _resume(self):
@@ -78,6 +85,8 @@ class Recorder:
             self.sim.restore(state)
             self.rows = json.loads(str(state["rows"]))
             self.entries = [tuple(e) for e in json.loads(str(state["entries"]))]
+            self.field_entries = [tuple(e) for e in
+                                  json.loads(str(state.get("field_entries", "[]")))]
             self.wall_before = float(state["wall"])
         except (KeyError, ValueError) as error:
             raise OutputError(f"{path}: incomplete checkpoint ({error})") from None
@@ -99,11 +108,22 @@ class Recorder:
         vio.write_csv(self.out / "diagnostics.csv", self.rows, sim.columns())
         if sim.walls is not None and sim.forces:
             vio.write_csv(self.out / "forces.csv", sim.forces, FORCE_COLUMNS)
+        if sim.scene.output.field_spacing > 0:
+            from . import fields
+
+            with sim.timers("fields"):
+                field = f"fields/step_{sim.step_count:06d}.vtu"
+                fields.write(self.out / field, *fields.evaluate(sim))
+            self.field_entries = [e for e in self.field_entries if e[0] != sim.time] + \
+                [(sim.time, field)]
+            vio.write_pvd(self.out / "fields.pvd", self.field_entries)
 
     def checkpoint(self, wall):
         vio.write_checkpoint(self.out / "checkpoint.npz", **self.sim.state(),
                              scene=np.str_(self.scene_key), rows=np.str_(json.dumps(self.rows)),
-                             entries=np.str_(json.dumps(self.entries)), wall=np.float64(wall))
+                             entries=np.str_(json.dumps(self.entries)),
+                             field_entries=np.str_(json.dumps(self.field_entries)),
+                             wall=np.float64(wall))
 
     def finish(self, summary):
         if self.sim.theory is not None:

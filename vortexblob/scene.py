@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from . import biot_savart, bodies, diffusion, initial, integrators, remesh
+from .fields import MAX_FIELD_POINTS
 from .schema import (InputError, SceneError, build, key, non_negative, one_of, positive,
                      unit_interval)
 
@@ -47,7 +48,8 @@ class Flow:
 
 @dataclass(frozen=True)
 class Discretization:
-    spacing: float = key(check=positive)
+    spacing: float = key(check=lambda v: None if 1e-100 < v < 1e100 else
+                         "must be in (1e-100, 1e100): its square is every blob's area")
     overlap: float = key(1.0, lambda v: None if 0.25 <= v <= 10.0 else
                          "must be in [0.25, 10] (core sigma = overlap x spacing)")
     kernel: str = key("gaussian", one_of("gaussian"))
@@ -97,6 +99,12 @@ class Velocity:
 class Output:
     every: int = key(10, positive)
     checkpoint_every: int = key(50, positive)
+    #: grid spacing of the gridded fields written at every snapshot; 0 writes none
+    field_spacing: float = key(0.0, non_negative)
+    #: [xmin, xmax, ymin, ymax] of that grid; all zeros: the blobs' box plus a few cores
+    field_extent: tuple[float, float, float, float] = key(
+        (0.0, 0.0, 0.0, 0.0), lambda v: None if not any(v) or (v[0] < v[1] and v[2] < v[3])
+        else "must be [xmin, xmax, ymin, ymax] with xmin < xmax and ymin < ymax")
 
 
 @dataclass(frozen=True)
@@ -196,6 +204,14 @@ def from_dict(data: dict, source: str = "<scene>") -> Scene:
         problem = vortex.check(scene)
         if problem:
             raise SceneError(source, f"vortices[{i}]", problem[0], problem[1])
+    o = scene.output
+    if any(o.field_extent) and o.field_spacing > 0:
+        count = ((o.field_extent[1] - o.field_extent[0]) / o.field_spacing + 1) * \
+            ((o.field_extent[3] - o.field_extent[2]) / o.field_spacing + 1)
+        if count > MAX_FIELD_POINTS:
+            raise SceneError(source, "output", "field_spacing", f"a field grid of {count:.3g} "
+                             f"points over field_extent is more than {MAX_FIELD_POINTS:.0e};"
+                             " use a larger spacing or a smaller extent")
     v = scene.velocity
     if v.precision == "float32" and v.method != "direct":
         raise SceneError(source, "velocity", "precision", "float32 is the direct sum's "

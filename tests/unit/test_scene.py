@@ -54,6 +54,10 @@ def test_defaults_and_effective_scheme(tmp_path):
     (("[time]", "[output]\nevery = 0\n[time]"), "output", "every"),
     (("[time]", "[remesh]\nevery = -1\n[time]"), "remesh", "every"),
     (("[time]", "[velocity]\nprecision = \"float32\"\n[time]"), "velocity", "precision"),
+    (("[time]", "[output]\nfield_extent = [1, 0, 0, 1]\n[time]"), "output", "field_extent"),
+    (("[time]", "[output]\nfield_spacing = 1e-4\nfield_extent = [0, 1, 0, 1]\n[time]"),
+     "output", "field_spacing"),
+    (("spacing = 0.05", "spacing = 1e300"), "discretization", "spacing"),
 ])
 def test_bad_values_name_file_table_and_key(tmp_path, edit, table, key):
     path = case(tmp_path, GOOD.replace(*edit))
