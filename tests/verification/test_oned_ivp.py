@@ -38,18 +38,28 @@ def test_fdm_burgers_converges_at_second_order():
 
 @pytest.mark.parametrize("method", ["SPH0", "MPS"])
 def test_inviscid_gravity_particles_follow_the_exact_paths(method):
-    """Free-space gravity on ordered particles is constant in time, so x = X + a t^2 / 2 and
-    u = a t exactly (rk2 is exact for constant acceleration); rho converges to the
-    continuum solution rho0 / (1 - 2 pi G rho0 t^2)."""
+    """With the exact density free-space gravity on ordered particles is constant in time
+    (x = X + a t^2 / 2, u = a t, rho = rho0 / (1 - 2 pi G rho0 t^2)); the particles take
+    Pi_x from Eq. 73d with the density their method computes, and follow those paths to
+    that density's accuracy (measured at t = 1: positions 1.6e-5, u 0.2 % of max |u|,
+    rho 0.09 % for SPH0 and 0.02 % for MPS)."""
     p = replace(ivp.PROBLEMS["gravity_trapezoid"], steps=4000)
     r = ivp.lagrangian(p, method, snapshots=2)
     t = r.times[-1]
-    a = ivp.gravity_acceleration(r.mass, p.gravity)
-    assert np.allclose(r.x[-1], r.x[0] + 0.5 * a * t * t, atol=1e-12, rtol=0)
-    assert np.allclose(r.u[-1], a * t, atol=1e-12, rtol=0)
-    _, rho, _ = ivp.gravity_exact(p, t, r.x[0])
-    assert np.linalg.norm(r.rho[-1] - rho) / np.linalg.norm(rho) < 0.05
+    x, rho, u = ivp.gravity_exact(p, t, r.x[0])
+    assert np.abs(r.x[-1] - x).max() < 1e-4
+    assert np.abs(r.u[-1] - u).max() < 0.01 * np.abs(u).max()
+    assert np.linalg.norm(r.rho[-1] - rho) / np.linalg.norm(rho) < 0.01
     assert not r.failure
+
+
+def test_sph0_and_mps_gravity_differ_through_their_density():
+    """Eq. 73d with each method's density: the two velocity fields are not the same
+    (1.0e-4 of max |u| apart at t = 1 on the trapezoid; with a gravity from the fixed
+    masses they were equal to round-off)."""
+    p = replace(ivp.PROBLEMS["gravity_trapezoid"], steps=4000)
+    sph, mps = (ivp.lagrangian(p, m, snapshots=2) for m in ("SPH0", "MPS"))
+    assert np.abs(sph.u[-1] - mps.u[-1]).max() > 1e-5 * np.abs(sph.u[-1]).max()
 
 
 def test_lagrangian_mass_is_conserved_exactly_and_the_fixed_grid_takes_fluid_in():

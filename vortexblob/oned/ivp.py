@@ -8,9 +8,12 @@ solved Eulerian by central finite differences (FDM) and Lagrangian by SPH0 and M
 Laplacian of Eq. 69b / 70b in the viscous term).
 
 Gravity is that of the fluid in the domain and nothing outside it (free space):
--Pi_x(x) = -2 pi G (m(x) - (M - m(x))), m(x) the mass left of x. For particles this is
-exact while they keep their order, and without viscosity every particle then moves with
-constant acceleration: `gravity_exact` is the resulting closed form.
+-Pi_x(x) = -2 pi G (m(x) - (M - m(x))), m(x) the mass left of x, the solution of
+Eq. 73d. The SPH0 / MPS particles take m from the density their method computes
+(rho_i dx_i, dx_i of Eq. 74a), as the paper does, so their errors differ; with the
+exact density the mass left of a particle is fixed while the particles keep their
+order, every particle moves with constant acceleration without viscosity, and
+`gravity_exact` is the resulting closed form (the reference of the inviscid problems).
 """
 
 from __future__ import annotations
@@ -148,15 +151,16 @@ def diffuse_artificially(values, x, mu):
 
 
 def apply_ends(problem, rho, u, lagrangian):
-    """Boundary conditions (76/89): zero gradient, or the Dirichlet values given.
-    Lagrangian end particles keep their own velocity unless it is prescribed."""
+    """Boundary conditions of the paper for every method: zero gradient of rho and u
+    (Eqs. 76, 78, 80, 84, 87: rho_0 = rho_1, u_0 = u_1, ...), or the Dirichlet values of
+    Eq. 89. `lagrangian` is kept for the callers; the rule is the same for both."""
     if problem.end_density is None:
         rho[0], rho[-1] = rho[1], rho[-2]
     else:
         rho[0], rho[-1] = problem.end_density
     if problem.end_velocity is not None:
         u[0], u[-1] = problem.end_velocity
-    elif not lagrangian:
+    else:
         u[0], u[-1] = u[1], u[-2]
 
 
@@ -295,11 +299,13 @@ def lagrangian(problem, method_name, snapshots=6, n=None, lengths="current"):
     ghosts = problem.n_end_cor[method_name]
     nu = problem.viscosity
     widths = np.full(n, problem.length / n) if lengths == "initial" else None
-    gravity = gravity_acceleration(mass, problem.gravity)  # fixed while the order holds
 
     def rate(state, t):
         px, r, v = state
         grad, lap = particle_operators(method, px, r, mass, v, ghosts, widths)
+        # -Pi_x from Eq. 73d with the density the method computes (rho_i dx_i, Eq. 74a)
+        gravity = gravity_acceleration(r * centred_widths(px), problem.gravity) \
+            if problem.gravity else 0.0
         dv = gravity + (nu * lap if nu else 0.0)
         if problem.end_velocity is not None:
             dv[0] = dv[-1] = 0.0

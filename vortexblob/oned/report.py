@@ -306,7 +306,9 @@ def report_text(rows5, rows6, rows7, t4, t5, agreement, scan, ivp_rows, burgers_
         "",
         "FDM: Eulerian central differences on the midpoints, boundary conditions of the paper. "
         "SPH0 / MPS: Lagrangian particles (Eqs. 73), rho by the continuity equation with the "
-        "gradient operator, u_xx by the Laplacian operator, N_end_cor ghosts a side that "
+        "gradient operator, -Pi_x from Eq. 73d with that rho (the masses rho_i dx_i, dx_i of "
+        "Eq. 74a), u_xx by the Laplacian operator, the paper's boundary conditions "
+        "(rho_0 = rho_1, u_0 = u_1 and their mirror), N_end_cor ghosts a side that "
         "continue the end spacing and carry the end values. All integrated by rk2 at the "
         "paper's dt = 0.00025.",
         "",
@@ -374,8 +376,6 @@ def report_text(rows5, rows6, rows7, t4, t5, agreement, scan, ivp_rows, burgers_
         + "; ".join(f"{r['method']}: rho {r['rho_l2']:.1%}, u {r['u_l2']:.1%}"
                     for r in lengths_rows) + ". With h_i = 2 dx_i the MPS support holds only "
         "the nearest neighbours, and Eq. 70b on a graded row of particles is not consistent.",
-        "- **Velocity boundary conditions for particles**: none (the end particles move with "
-        "their own equation) except Burgers' prescribed u.",
         "- **Eq. 86 and Eq. 82** are applied to the smoothed trapezoid only, as in the paper; "
         "the reference leaves out the artificial viscosity mu (a diffusivity mu / dt = "
         f"{smoothed.artificial / smoothed.dt:g} on rho and u, "
