@@ -203,6 +203,7 @@ def report_text(rows5, rows6, rows7, t4, t5, agreement, scan, ivp_rows, burgers_
                     and r["method"].startswith("MPS")]
     best = max(scan, key=lambda r: r["matches"])
     algebraic = meshes.widths("algebraic", 40, operator_study.DOMAIN)
+    random_cells = meshes.widths("random", 40, operator_study.DOMAIN)
     burgers = ivp.PROBLEMS["burgers"]
     jump = burgers.end_velocity[0] - burgers.end_velocity[1]
     smoothed = ivp.PROBLEMS["viscous_trapezoid"]
@@ -310,7 +311,7 @@ def report_text(rows5, rows6, rows7, t4, t5, agreement, scan, ivp_rows, burgers_
         "Eq. 74a), u_xx by the Laplacian operator, the paper's boundary conditions "
         "(rho_0 = rho_1, u_0 = u_1 and their mirror), N_end_cor ghosts a side that "
         "continue the end spacing and carry the end values. All integrated by rk2 at the "
-        "paper's dt = 0.00025.",
+        f"paper's dt = {ivp.PROBLEMS['burgers'].dt:g}.",
         "",
         "References: the inviscid gravity problems have an exact Lagrangian solution (constant "
         "acceleration along each path while paths keep their order): x = X + a t^2 / 2, "
@@ -362,7 +363,8 @@ def report_text(rows5, rows6, rows7, t4, t5, agreement, scan, ivp_rows, burgers_
         "(the mesh reflected about each end) are the alternative measured above.",
         "- **rand(i).** Uniform on [0, 1) from numpy's default_rng(seed "
         f"{meshes.RANDOM_SEED}); [-1, 1) is the alternative measured above. After alpha, "
-        "the random cells vary by about +-3 %.",
+        f"the random cells lie between {random_cells.min() / random_cells.mean() - 1:+.1%} and "
+        f"{random_cells.max() / random_cells.mean() - 1:+.1%} of their mean.",
         "- **Poisson boundary conditions for Pi.** Free space with no mass outside the domain: "
         "-Pi_x = -2 pi G (m_left - m_right), Pi_x jumping by 4 pi G M_i across a particle. "
         "With Pi = 0 at both ends instead, -Pi_x changes by a constant; the Lagrangian density "
