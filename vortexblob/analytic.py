@@ -92,13 +92,15 @@ def burgers_cole_hopf(x, t, nu, u0, span=(-20.0, 20.0), points=40001):
     return out
 
 
-def collins_dennis_drag(reynolds, T):
+def collins_dennis_drag(reynolds, T, part="total"):
     """Drag coefficient C_D = F_x / (rho U^2 R) of an impulsively started circular cylinder
     at early times T = t U / R, Re = U D / nu: the series of Collins & Dennis (1973),
     J. Fluid Mech. 60, 105-127, their Eqs. 80 (friction) and 81 (pressure), with
     k = 2 sqrt(2 T / Re). To leading order both halves are 2 sqrt(2 pi / (Re T)) (Bar-Lev &
     Yang 1975): C_D ~ 4 sqrt(2 pi / (Re T)). Valid while the boundary layer is thin and
-    unseparated (T below about 0.5-1)."""
+    unseparated (T below about 0.5-1). part: "total", "friction" or "pressure"."""
+    if part not in ("total", "friction", "pressure"):
+        raise ValueError(f"part must be total, friction or pressure, got {part!r}")
     T = np.asarray(T, float)
     k = 2.0 * np.sqrt(2.0 * T / reynolds)
     front = np.pi / np.sqrt(2.0 * reynolds * T)
@@ -109,7 +111,7 @@ def collins_dennis_drag(reynolds, T):
                         + (0.008 + 0.196 * k) * T ** 6)
     pressure = front * (common + (4.59 - 22.1 * k + 78.8 * k ** 2) * T ** 2
                         + (2.68 - 40.5 * k + 219.3 * k ** 3) * T ** 4 + 0.894 * T ** 6)
-    return friction + pressure
+    return {"total": friction + pressure, "friction": friction, "pressure": pressure}[part]
 
 
 #: The KL95 drag curves shipped in vortexblob/data, by Reynolds number.

@@ -610,6 +610,29 @@ class Walls:
                            np.concatenate((circulation, shed)), self.spacing)
 
 
+def surface_forces(panels, gamma, dt, wall_vorticity, viscosity):
+    """((fx, fy) of the pressure, (fx, fy) of the shear) on the bodies from the wall
+    itself, rho = 1. At a wall at rest dp/ds = nu d omega / dn (s counter-clockwise, n into
+    the fluid), and the sheet gamma that left the wall over the step is the flux
+    -nu d omega / dn dt, so dp/ds = -gamma / dt: p at the midpoints by the midpoint rule,
+    F_p = -sum p n L (the constant drops out of a closed body). The shear traction is
+    nu omega t (omega = d u_t / dn at the wall), F_s = sum nu omega t L with omega the
+    blob field at the midpoints."""
+    n = panels.normals
+    t = np.column_stack((panels.tx, panels.ty))
+    force_p = np.zeros(2)
+    force_s = np.zeros(2)
+    for k in range(int(panels.owner.max()) + 1):
+        mine = np.flatnonzero(panels.owner == k)
+        half = 0.5 * gamma[mine] * panels.length[mine] / dt
+        steps = -(half + np.roll(half, -1))                    # p(m_{p+1}) - p(m_p)
+        p = np.concatenate(([0.0], np.cumsum(steps[:-1])))
+        force_p -= (p[:, None] * n[mine] * panels.length[mine, None]).sum(axis=0)
+        force_s += viscosity * (wall_vorticity[mine, None] * t[mine]
+                                * panels.length[mine, None]).sum(axis=0)
+    return force_p, force_s
+
+
 def merge_nodes(positions, circulation, h):
     """Blobs on lattice nodes x = h (i, j) with those on one node summed."""
     keys = np.rint(np.asarray(positions) / h).astype(np.int64)

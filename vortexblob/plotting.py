@@ -255,7 +255,10 @@ def forces_figure(plt, run, csv_path, path):
         x = t
         ax.set_xlabel("t")
         ax.set_title(scene.name)
-    ax.plot(x, cd, "C0-", lw=1.2, label="cd")
+    ax.plot(x, cd, "C0-", lw=1.2, label="cd (vorticity impulse)")
+    if rows and "cd_pressure" in rows[0]:
+        surface = np.array([float(r["cd_pressure"]) + float(r["cd_friction"]) for r in rows])
+        ax.plot(x, surface, "C2:", lw=1.2, label="cd (wall pressure + shear)")
     ax.plot(x, cl, "C1-", lw=1.0, label="cl")
     # the scale of the run after its first twentieth (the impulsive start's 1 / sqrt(t))
     settled = np.concatenate((cd[t >= t[-1] / 20], cl[t >= t[-1] / 20])) if t.size else []

@@ -28,8 +28,9 @@ OUTPUTS = ("summary.json", "diagnostics.csv", "particles.pvd", "particles", "che
            "bodies.vtu", "vorticity.gif", "vorticity.mp4")
 
 
-#: The columns of forces.csv (DESIGN section 7).
-FORCE_COLUMNS = ("t", "step", "body", "fx", "fy", "cd", "cl")
+#: The columns of forces.csv: DESIGN section 7's, then the drag's pressure and friction
+#: parts from the wall itself (the cross-check of the impulse estimate).
+FORCE_COLUMNS = ("t", "step", "body", "fx", "fy", "cd", "cl", "cd_pressure", "cd_friction")
 
 
 class OutputError(InputError):

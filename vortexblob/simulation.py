@@ -97,6 +97,17 @@ class Simulation:
         self.last_impulse = bodies.impulse(self.blobs.positions, self.blobs.circulation)
         return walls
 
+    def _wall_vorticity(self):
+        """omega at the panel midpoints: the blob field over the blob kernel's share on the
+        fluid side (sum w(x - x_j) dV_j, about 1/2 at a wall), a Shepard estimate."""
+        b = self.blobs
+        mid = self.walls.panels.midpoints
+        if len(b) == 0:
+            return np.zeros(len(mid))
+        share, _ = operators.blob_field(mid, b.positions, b.area, b.core_radius, self.kernel,
+                                        self.scene.discretization.cutoff)
+        return self.vorticity(mid) / np.where(share > 0, share, 1.0)
+
     def _lattice_blobs(self, positions, circulation):
         d = self.scene.discretization
         n = circulation.size
@@ -189,11 +200,12 @@ class Simulation:
         impulse = bodies.impulse(positions, circulation)
         fx, fy = -(impulse - self.last_impulse) / dt
         self.last_impulse = impulse
-        speed2 = float(np.dot(w.freestream, w.freestream)) or 1.0
-        length = w.reference_length
+        pressure, shear = bodies.surface_forces(w.panels, gamma, dt, self._wall_vorticity(),
+                                                self.scene.viscosity)
+        scale = 0.5 * (float(np.dot(w.freestream, w.freestream)) or 1.0) * w.reference_length
         self.forces.append({"t": self.time, "step": self.step_count, "body": w.label,
-                            "fx": fx, "fy": fy, "cd": fx / (0.5 * speed2 * length),
-                            "cl": fy / (0.5 * speed2 * length)})
+                            "fx": fx, "fy": fy, "cd": fx / scale, "cl": fy / scale,
+                            "cd_pressure": pressure[0] / scale, "cd_friction": shear[0] / scale})
 
     def remesh(self):
         """Carry the circulations back onto the lattice (remesh.kernel), dropping

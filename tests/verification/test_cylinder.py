@@ -46,6 +46,14 @@ def test_early_drag_follows_the_collins_dennis_series(reynolds, spacing, bound):
     keep = (T >= 0.1 - 1e-9) & (T <= 0.45 + 1e-9)
     deviation = cd[keep] / analytic.collins_dennis_drag(reynolds, T[keep]) - 1.0
     assert np.abs(deviation).max() < bound
+    # the second estimate, from the wall's pressure and shear, agrees with the impulse's
+    # (2.8 % at T = 0.1, 1 % at 0.45 for Re = 550) and splits like the series
+    pressure = np.array([r["cd_pressure"] for r in sim.forces])[keep]
+    friction = np.array([r["cd_friction"] for r in sim.forces])[keep]
+    assert np.abs((pressure + friction) / cd[keep] - 1.0).max() < bound
+    for part, value in (("pressure", pressure), ("friction", friction)):
+        series = analytic.collins_dennis_drag(reynolds, T[keep], part)
+        assert np.abs(value / series - 1.0).max() < 2 * bound
 
 
 def test_case_overrides_keep_a_valid_scene():
@@ -83,7 +91,7 @@ def test_cli_writes_the_force_outputs(tmp_path):
                         "--set", "flow.viscosity=0.02")
     assert result.returncode == 0, result.stderr
     lines = (out / "forces.csv").read_text().splitlines()
-    assert lines[0] == "t,step,body,fx,fy,cd,cl" and len(lines) == 1 + 5
+    assert lines[0].startswith("t,step,body,fx,fy,cd,cl,") and len(lines) == 1 + 5
     import json
 
     forces = json.loads((out / "summary.json").read_text())["forces"]["0"]
