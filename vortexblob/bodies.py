@@ -14,18 +14,19 @@ the exact integral of point vortices along the panel (finite everywhere but at i
 ends). Across the panel the tangential velocity jumps by gamma: -gamma / 2 on the inner
 side, +gamma / 2 on the outer one.
 
-`solve_sheet` finds the sheet that makes the tangential velocity just inside every body
-vanish. The interior flow is then zero, hence (the normal velocity is continuous across
-a sheet) there is no flow through S, and the sheet's strength is the slip that the
-no-slip condition must remove. The equations leave one circulation per body free; each
-body's sheet carries the circulation it is given (zero for a body at rest, whose wall
-makes no net circulation: the pressure is single-valued around it).
+`SheetSolver` finds the sheet that leaves the flow inside every body at rest, written
+for the stream function (one constant psi on each body's panel midpoints): then (the
+normal velocity is continuous across a sheet) there is no flow through S, and the
+sheet's strength is the slip that the no-slip condition must remove. The equations
+leave one circulation per body free; each body's sheet carries the circulation it is
+given (zero for a body at rest, whose wall makes no net circulation: the pressure is
+single-valued around it).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 from typing import ClassVar
 
 import numpy as np
@@ -42,10 +43,8 @@ INV_FOUR_PI = 1.0 / (4.0 * math.pi)
 class Body:
     """A closed counter-clockwise contour of straight panels (`nodes[p]` to `nodes[p + 1]`)."""
 
-    kind: str
     nodes: np.ndarray
     reference_length: float
-    center: tuple
 
     @property
     def starts(self) -> np.ndarray:
@@ -74,17 +73,9 @@ class Body:
         return np.column_stack((t[:, 1], -t[:, 0]))
 
     @property
-    def midpoints(self) -> np.ndarray:
-        return 0.5 * (self.starts + self.ends)
-
-    @property
     def area(self) -> float:
         x, y = self.nodes.T
         return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
-
-    @property
-    def perimeter(self) -> float:
-        return float(self.lengths.sum())
 
     def contains(self, points) -> np.ndarray:
         """True for the points strictly inside the polygon (crossing number)."""
@@ -123,7 +114,7 @@ def circle(center=(0.0, 0.0), radius=1.0, panels=0, spacing=None) -> Body:
     theta = 2.0 * math.pi * np.arange(n) / n
     nodes = np.column_stack((center[0] + radius * np.cos(theta),
                              center[1] + radius * np.sin(theta)))
-    return Body("circle", nodes, 2.0 * radius, tuple(map(float, center)))
+    return Body(nodes, 2.0 * radius)
 
 
 def ellipse(center=(0.0, 0.0), semi_axes=(1.0, 0.5), angle=0.0, panels=0,
@@ -137,7 +128,7 @@ def ellipse(center=(0.0, 0.0), semi_axes=(1.0, 0.5), angle=0.0, panels=0,
     n = panel_count(arc[-1], spacing, panels)
     s = np.interp(arc[-1] * np.arange(n) / n, arc, fine)
     local = np.column_stack((a * np.cos(s), b * np.sin(s)))
-    return Body("ellipse", _place(local, center, angle), 2.0 * a, tuple(map(float, center)))
+    return Body(_place(local, center, angle), 2.0 * a)
 
 
 def polygon(points, panels=0, spacing=None) -> Body:
@@ -151,9 +142,7 @@ def polygon(points, panels=0, spacing=None) -> Body:
     per_edge = np.maximum(1, np.round(total * lengths / perimeter).astype(int))
     nodes = [corners[k] + edges[k] * (np.arange(m) / m)[:, None]
              for k, m in enumerate(per_edge)]
-    reference = float(np.ptp(corners[:, 0]))
-    return Body("polygon", np.concatenate(nodes), reference,
-                tuple(map(float, corners.mean(axis=0))))
+    return Body(np.concatenate(nodes), float(np.ptp(corners[:, 0])))
 
 
 def naca4(code="0012", chord=1.0, angle=0.0, center=(0.0, 0.0), panels=0,
@@ -180,8 +169,7 @@ def naca4(code="0012", chord=1.0, angle=0.0, center=(0.0, 0.0), panels=0,
     lower = np.column_stack((x + thickness * np.sin(theta), camber - thickness * np.cos(theta)))
     # counter-clockwise: trailing edge, upper surface to the nose, lower surface back
     local = np.concatenate((upper[::-1][:-1], lower[:-1])) * chord
-    return Body("naca4", _place(local, center, -angle), float(chord),
-                tuple(map(float, center)))
+    return Body(_place(local, center, -angle), float(chord))
 
 
 def _place(local, center, angle_degrees):
@@ -217,6 +205,17 @@ class Panels:
     @property
     def midpoints(self) -> np.ndarray:
         return self.at(0.5)
+
+    def along_wall(self, first_half, second_half) -> np.ndarray:
+        """The integral along each body's wall from its first panel midpoint to every
+        midpoint, given each panel's integral over its first half (start to midpoint) and
+        its second half (midpoint to end)."""
+        out = np.empty(len(self))
+        for k in range(int(self.owner.max()) + 1):
+            mine = np.flatnonzero(self.owner == k)
+            steps = second_half[mine] + np.roll(first_half[mine], -1)
+            out[mine] = np.concatenate(([0.0], np.cumsum(steps[:-1])))
+        return out
 
     @property
     def normals(self) -> np.ndarray:
@@ -410,13 +409,8 @@ class SheetSolver:
         n = p.normals
         u = np.asarray(velocity_at_quarters, float)
         first, second = u[:len(p)], u[len(p):]
-        flux_in = 0.5 * p.length * (first * n).sum(axis=1)    # quarter point to midpoint
-        flux_out = 0.5 * p.length * (second * n).sum(axis=1)  # midpoint to three quarters
-        psi = np.empty(len(p))
-        for k in range(self.bodies):
-            mine = np.flatnonzero(p.owner == k)
-            steps = flux_out[mine] + np.roll(flux_in[mine], -1)
-            psi[mine] = np.concatenate(([0.0], np.cumsum(steps[:-1])))
+        psi = p.along_wall(0.5 * p.length * (first * n).sum(axis=1),
+                           0.5 * p.length * (second * n).sum(axis=1))
         m = p.midpoints
         return psi + freestream[0] * m[:, 1] - freestream[1] * m[:, 0]
 
@@ -441,12 +435,6 @@ def nearest_panels(x, y, ax, ay, tx, ty, length, index, depth):
                 k = p
         index[i] = k
         depth[i] = -_local(x[i], y[i], ax[k], ay[k], tx[k], ty[k])[1]
-
-
-def _erf(x):
-    from scipy.special import erf
-
-    return erf(x)
 
 
 class Walls:
@@ -577,6 +565,7 @@ class Walls:
         nodes = nodes[depth <= reach + h]
         from scipy.sparse import csr_matrix
         from scipy.spatial import cKDTree
+        from scipy.special import erf
 
         # the node-panel pairs within reach of each panel (as flat lists)
         lists = cKDTree(nodes).query_ball_point(p.midpoints, 0.5 * p.length + reach + 2 * h)
@@ -589,8 +578,8 @@ class Walls:
         along = np.clip(np.minimum(xi + 0.5 * h, length) - np.maximum(xi - 0.5 * h, 0.0),
                         0.0, None) / h
         scale = 2.0 * math.sqrt(self.viscosity * self.dt)
-        across = _erf(np.maximum(zeta + 0.5 * h, 0.0) / scale) - \
-            _erf(np.maximum(zeta - 0.5 * h, 0.0) / scale)
+        across = erf(np.maximum(zeta + 0.5 * h, 0.0) / scale) - \
+            erf(np.maximum(zeta - 0.5 * h, 0.0) / scale)
         w = along * across
         weights = csr_matrix((w, (node, panel)), shape=(len(nodes), len(p)))
         total = np.asarray(weights.sum(axis=0)).ravel()
@@ -618,18 +607,12 @@ def surface_forces(panels, gamma, dt, wall_vorticity, viscosity):
     F_p = -sum p n L (the constant drops out of a closed body). The shear traction is
     nu omega t (omega = d u_t / dn at the wall), F_s = sum nu omega t L with omega the
     blob field at the midpoints."""
-    n = panels.normals
-    t = np.column_stack((panels.tx, panels.ty))
-    force_p = np.zeros(2)
-    force_s = np.zeros(2)
-    for k in range(int(panels.owner.max()) + 1):
-        mine = np.flatnonzero(panels.owner == k)
-        half = 0.5 * gamma[mine] * panels.length[mine] / dt
-        steps = -(half + np.roll(half, -1))                    # p(m_{p+1}) - p(m_p)
-        p = np.concatenate(([0.0], np.cumsum(steps[:-1])))
-        force_p -= (p[:, None] * n[mine] * panels.length[mine, None]).sum(axis=0)
-        force_s += viscosity * (wall_vorticity[mine, None] * t[mine]
-                                * panels.length[mine, None]).sum(axis=0)
+    half = -0.5 * gamma * panels.length / dt
+    pressure = panels.along_wall(half, half)
+    length = panels.length[:, None]
+    force_p = -(pressure[:, None] * panels.normals * length).sum(axis=0)
+    tangents = np.column_stack((panels.tx, panels.ty))
+    force_s = viscosity * (wall_vorticity[:, None] * tangents * length).sum(axis=0)
     return force_p, force_s
 
 
@@ -685,7 +668,7 @@ class BodySpec:
     def build(self, spacing) -> Body:
         body = self.shape(spacing)
         if self.reference_length:
-            body = Body(body.kind, body.nodes, self.reference_length, body.center)
+            body = replace(body, reference_length=self.reference_length)
         return body
 
     def check(self):

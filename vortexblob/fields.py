@@ -49,12 +49,18 @@ def extent_of(sim) -> tuple:
     return (float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1]))
 
 
+def grid_shape(extent, spacing):
+    """(nx, ny): the nodes x0 + spacing i within the extent along x and y."""
+    xmin, xmax, ymin, ymax = extent
+    return (int(math.floor((xmax - xmin) / spacing)) + 1,
+            int(math.floor((ymax - ymin) / spacing)) + 1)
+
+
 def grid_axes(extent, spacing):
     """The node coordinates along x and y, spacing widened where the grid would exceed
     MAX_FIELD_POINTS."""
-    xmin, xmax, ymin, ymax = extent
-    nx = int(math.floor((xmax - xmin) / spacing)) + 1
-    ny = int(math.floor((ymax - ymin) / spacing)) + 1
+    xmin, _, ymin, _ = extent
+    nx, ny = grid_shape(extent, spacing)
     if nx * ny > MAX_FIELD_POINTS:
         spacing *= math.sqrt(nx * ny / MAX_FIELD_POINTS)
         return grid_axes(extent, spacing)
@@ -118,11 +124,9 @@ def evaluate(sim, extent=None, spacing=None):
     if sim.freestream is not None:
         psi += sim.freestream[0] * points[:, 1] - sim.freestream[1] * points[:, 0]
     if sim.walls is not None:
-        w = sim.walls
-        gamma = w.sheet(sim._blob_velocity(sim.blobs, w.quarter_points))
         extra = np.empty(len(points))
-        p = w.panels
-        sheet_streamfunction_sums(p.ax, p.ay, p.tx, p.ty, p.length, gamma,
+        p = sim.walls.panels
+        sheet_streamfunction_sums(p.ax, p.ay, p.tx, p.ty, p.length, sim.wall_sheet(),
                                   np.ascontiguousarray(points[:, 0]),
                                   np.ascontiguousarray(points[:, 1]), extra)
         psi += extra

@@ -60,10 +60,11 @@ class StoredRun:
         area = np.full(positions.shape[0], self.scene.discretization.spacing ** 2)
         return Blobs(positions, data["circulation"], data["core_radius"], area)
 
-    def vorticity(self, points):
+    def vorticity(self, points, blobs=None):
+        """The blob field of the last snapshot (or of `blobs`) at the points."""
         from .operators import blob_field
 
-        b = self.blobs
+        b = self.blobs if blobs is None else blobs
         return blob_field(np.asarray(points, float), b.positions, b.circulation, b.core_radius,
                           cutoff=self.scene.discretization.cutoff)[0]
 
@@ -306,8 +307,8 @@ def movie(out: Path, fps=6) -> list:
         gx, gy = np.meshgrid(center[0] + s, center[1] + s, indexing="xy")
         grid = np.column_stack((gx.ravel(), gy.ravel()))
         for t, name in io.read_pvd(out / "particles.pvd"):
-            run.blobs = run._blobs(out / name)
-            omega = run.vorticity(grid) if len(run.blobs) else np.zeros(len(grid))
+            blobs = run._blobs(out / name)
+            omega = run.vorticity(grid, blobs) if len(blobs) else np.zeros(len(grid))
             frames.append((t, center[0] + s, center[1] + s, omega.reshape(gx.shape)))
     values = np.concatenate([np.abs(f[3]).ravel() for f in frames])
     top = float(np.percentile(values, 99.5) if run.scene.bodies else values.max()) or 1.0

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from . import biot_savart, bodies, diffusion, initial, integrators, remesh
-from .fields import MAX_FIELD_POINTS
+from .fields import MAX_FIELD_POINTS, grid_shape
 from .schema import (InputError, SceneError, build, key, non_negative, one_of, positive,
                      unit_interval)
 
@@ -206,8 +206,7 @@ def from_dict(data: dict, source: str = "<scene>") -> Scene:
             raise SceneError(source, f"vortices[{i}]", problem[0], problem[1])
     o = scene.output
     if any(o.field_extent) and o.field_spacing > 0:
-        count = ((o.field_extent[1] - o.field_extent[0]) / o.field_spacing + 1) * \
-            ((o.field_extent[3] - o.field_extent[2]) / o.field_spacing + 1)
+        count = math.prod(grid_shape(o.field_extent, o.field_spacing))
         if count > MAX_FIELD_POINTS:
             raise SceneError(source, "output", "field_spacing", f"a field grid of {count:.3g} "
                              f"points over field_extent is more than {MAX_FIELD_POINTS:.0e};"

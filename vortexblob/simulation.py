@@ -128,6 +128,10 @@ class Simulation:
         return with_wall[:len(targets)] + self.walls.sheet_velocity(gamma, targets) + \
             self.walls.freestream
 
+    def wall_sheet(self):
+        """gamma per panel: the bodies' sheet that cancels the slip of the blobs now."""
+        return self.walls.sheet(self._blob_velocity(self.blobs, self.walls.quarter_points))
+
     def _blob_velocity(self, b, points=None):
         if len(b) == 0:
             return np.zeros((0 if points is None else len(points), 2))
@@ -194,7 +198,7 @@ class Simulation:
         vorticity impulse (rho = 1) over the step."""
         w, b = self.walls, self.blobs
         positions, circulation = w.onto_fluid_nodes(b.positions, b.circulation)
-        gamma = w.sheet(self._blob_velocity(self.blobs, w.quarter_points))
+        gamma = self.wall_sheet()
         positions, circulation = w.emit(positions, circulation, gamma)
         self.blobs = self._lattice_blobs(positions, circulation)
         impulse = bodies.impulse(positions, circulation)
