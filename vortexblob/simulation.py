@@ -197,9 +197,9 @@ class Simulation:
         leaves the wall onto the fluid nodes; the force is minus the rate of change of the
         vorticity impulse (rho = 1) over the step."""
         w, b = self.walls, self.blobs
-        positions, circulation = w.onto_fluid_nodes(b.positions, b.circulation)
-        gamma = self.wall_sheet()
-        positions, circulation = w.emit(positions, circulation, gamma)
+        self.blobs = self._lattice_blobs(*w.onto_fluid_nodes(b.positions, b.circulation))
+        gamma = self.wall_sheet()  # the slip of the blobs as they stand, all in the fluid
+        positions, circulation = w.emit(self.blobs.positions, self.blobs.circulation, gamma)
         self.blobs = self._lattice_blobs(positions, circulation)
         impulse = bodies.impulse(positions, circulation)
         fx, fy = -(impulse - self.last_impulse) / dt
