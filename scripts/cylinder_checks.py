@@ -20,7 +20,11 @@ from vortexblob import analytic, io
 
 def checks(run: Path) -> dict:
     info = json.loads((run / "run.json").read_text())["scene"]
-    summary = json.loads((run / "summary.json").read_text())
+    if (run / "summary.json").exists():
+        summary = json.loads((run / "summary.json").read_text())
+    else:  # a run still going (or stopped): its last output step
+        last = io.read_csv(run / "diagnostics.csv")[-1]
+        summary = {"n_blobs": int(last["n_blobs"]), "wall_seconds": float(last["wall_seconds"])}
     body = info["bodies"][0]
     speed = float(np.hypot(*info["flow"]["freestream"]))
     radius = body["radius"]

@@ -457,12 +457,14 @@ class Walls:
 
     @property
     def label(self) -> str:
-        """The body the forces belong to: its index, or "all" for several bodies (the
-        impulse gives the total force on all of them)."""
+        """The body the impulse force belongs to: "0" for one body, "all" for several (the
+        impulse gives only the total force on all of them)."""
         return "0" if len(self.bodies) == 1 else "all"
 
     @property
     def reference_length(self) -> float:
+        """The length the impulse's coefficients are made with: the body's, or with
+        several bodies the first one's."""
         return float(self.bodies[0].reference_length)
 
     def scales(self):
@@ -600,7 +602,7 @@ class Walls:
 
 
 def surface_forces(panels, gamma, dt, wall_vorticity, viscosity):
-    """((fx, fy) of the pressure, (fx, fy) of the shear) on the bodies from the wall
+    """((K, 2) pressure forces, (K, 2) shear forces) on each of the K bodies from the wall
     itself, rho = 1. At a wall at rest dp/ds = nu d omega / dn (s counter-clockwise, n into
     the fluid), and the sheet gamma that left the wall over the step is the flux
     -nu d omega / dn dt, so dp/ds = -gamma / dt: p at the midpoints by the midpoint rule,
@@ -610,10 +612,17 @@ def surface_forces(panels, gamma, dt, wall_vorticity, viscosity):
     half = -0.5 * gamma * panels.length / dt
     pressure = panels.along_wall(half, half)
     length = panels.length[:, None]
-    force_p = -(pressure[:, None] * panels.normals * length).sum(axis=0)
+    per_panel_p = -pressure[:, None] * panels.normals * length
     tangents = np.column_stack((panels.tx, panels.ty))
-    force_s = viscosity * (wall_vorticity[:, None] * tangents * length).sum(axis=0)
-    return force_p, force_s
+    per_panel_s = viscosity * wall_vorticity[:, None] * tangents * length
+    return _per_body(panels.owner, per_panel_p), _per_body(panels.owner, per_panel_s)
+
+
+def _per_body(owner, per_panel):
+    """(K, 2) sums of the panels' (P, 2) values by the body that owns them."""
+    k = int(owner.max()) + 1
+    return np.column_stack([np.bincount(owner, weights=per_panel[:, i], minlength=k)
+                            for i in range(2)])
 
 
 def merge_nodes(positions, circulation, h):
@@ -642,6 +651,9 @@ MAX_PANEL_SPACINGS = 2.0
 #: circulation and lets none through the wall (the missing neighbours inside a body give
 #: the zero-flux condition); the wall flux is added by the emission step.
 WALL_SCHEMES = ("pse", "pse4")
+#: Why a scheme cannot do walls, where more than "no wall condition" is to be said.
+WALL_REFUSALS = {"vrm": " (its fractions would reach blobs across the wall and its "
+                        "insertions put blobs inside the body)"}
 
 
 def _body_type(name):
@@ -781,8 +793,9 @@ def check_scene(scene):
         raise SceneError(source, "flow", "viscosity", "a scene with bodies needs a viscosity "
                          "> 0: the no-slip wall makes vorticity by diffusion")
     if scene.scheme not in WALL_SCHEMES:
+        why = WALL_REFUSALS.get(scene.scheme, "")
         raise SceneError(source, "diffusion", "scheme", f"scheme {scene.scheme!r} has no wall "
-                         f"condition; with bodies use one of {', '.join(WALL_SCHEMES)}")
+                         f"condition{why}; with bodies use one of {', '.join(WALL_SCHEMES)}")
     if scene.remesh.every != 1:
         raise SceneError(source, "remesh", "every", "with bodies the wall flux is laid on the "
                          "lattice after every remesh: set remesh.every = 1 (got "
@@ -825,13 +838,15 @@ STROUHAL_CROSSINGS = 5
 STROUHAL_SWING = 0.01
 
 
-def force_summary(rows, speed, length) -> dict:
-    """Per body: mean, min and max of cd and cl after the first step (whose force is the
-    impulsive start's added-mass impulse), and the Strouhal number f L / |U| of cl where it
-    oscillates (from its mean crossings in the second half of the run), else None."""
+def force_summary(rows, speed, length, lengths=None) -> dict:
+    """Per body label of forces.csv: mean, min and max of cd and cl after the first step
+    (whose force is the impulsive start's added-mass impulse), the source of the force,
+    and the Strouhal number f L / |U| of cl where it oscillates (from its mean crossings in
+    the second half of the run), else None; L is `lengths[label]` where given."""
     out = {}
     for label in sorted({r["body"] for r in rows}):
         mine = [r for r in rows if r["body"] == label][1:]
+        own = (lengths or {}).get(label, length)
         if not mine:
             continue
         t = np.array([r["t"] for r in mine])
@@ -846,7 +861,8 @@ def force_summary(rows, speed, length) -> dict:
         strouhal = None
         if crossings.size >= STROUHAL_CROSSINGS and speed > 0 and np.ptp(c) > STROUHAL_SWING:
             frequency = 0.5 * (crossings.size - 1) / (crossings[-1] - crossings[0])
-            strouhal = float(frequency * length / speed)
+            strouhal = float(frequency * own / speed)
         entry["strouhal"] = strouhal
+        entry["source"] = mine[0].get("source", "impulse")
         out[label] = entry
     return out

@@ -231,7 +231,10 @@ def forces_figure(plt, run, csv_path, path):
     digitised curve of Koumoutsakos & Leonard (1995)."""
     from . import analytic, io
 
-    rows = io.read_csv(csv_path)[1:]  # the first step carries the impulsive start
+    stored = io.read_csv(csv_path)
+    # the impulse rows (the total force); the first step carries the impulsive start
+    rows = [r for r in stored if r.get("source", "impulse") == "impulse"][1:]
+    walls = sorted({r["body"] for r in stored if r.get("source") == "wall"})
     t = np.array([float(r["t"]) for r in rows])
     cd = np.array([float(r["cd"]) for r in rows])
     cl = np.array([float(r["cl"]) for r in rows])
@@ -261,6 +264,12 @@ def forces_figure(plt, run, csv_path, path):
         surface = np.array([float(r["cd_pressure"]) + float(r["cd_friction"]) for r in rows])
         ax.plot(x, surface, "C2:", lw=1.2, label="cd (wall pressure + shear)")
     ax.plot(x, cl, "C1-", lw=1.0, label="cl")
+    for k, body in enumerate(walls):  # several bodies: each one's wall estimate
+        mine = [r for r in stored if r.get("source") == "wall" and r["body"] == body][1:]
+        tb = np.array([float(r["t"]) for r in mine])
+        for name, style in (("cd", "-"), ("cl", "--")):
+            ax.plot(tb, [float(r[name]) for r in mine], style, color=f"C{3 + k}", lw=0.8,
+                    label=f"{name} of body {body} (its wall)")
     # the scale of the run after its first twentieth (the impulsive start's 1 / sqrt(t))
     settled = np.concatenate((cd[t >= t[-1] / 20], cl[t >= t[-1] / 20])) if t.size else []
     if len(settled):

@@ -29,8 +29,12 @@ OUTPUTS = ("summary.json", "diagnostics.csv", "particles.pvd", "particles", "che
 
 
 #: The columns of forces.csv: DESIGN section 7's, then the drag's pressure and friction
-#: parts from the wall itself (the cross-check of the impulse estimate).
-FORCE_COLUMNS = ("t", "step", "body", "fx", "fy", "cd", "cl", "cd_pressure", "cd_friction")
+#: parts from the wall itself (the cross-check of the impulse estimate), and the source
+#: of fx, fy: "impulse" (the rate of change of the vorticity impulse; body "0", or "all"
+#: for the total on several bodies) or "wall" (pressure and shear on one body's wall: a
+#: row per body and step when there are several).
+FORCE_COLUMNS = ("t", "step", "body", "fx", "fy", "cd", "cl", "cd_pressure", "cd_friction",
+                 "source")
 
 
 class OutputError(InputError):

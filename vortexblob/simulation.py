@@ -92,7 +92,7 @@ class Simulation:
             positions, circulation = walls.onto_fluid_nodes(self.blobs.positions,
                                                             self.blobs.circulation)
             self.blobs = self._lattice_blobs(positions, circulation)
-        #: one row per step: t, step, body, fx, fy, cd, cl (forces.csv)
+        #: the rows of forces.csv (recorder.FORCE_COLUMNS)
         self.forces = []
         self.last_impulse = bodies.impulse(self.blobs.positions, self.blobs.circulation)
         return walls
@@ -206,10 +206,20 @@ class Simulation:
         self.last_impulse = impulse
         pressure, shear = bodies.surface_forces(w.panels, gamma, dt, self._wall_vorticity(),
                                                 self.scene.viscosity)
-        scale = 0.5 * (float(np.dot(w.freestream, w.freestream)) or 1.0) * w.reference_length
+        dynamic = 0.5 * (float(np.dot(w.freestream, w.freestream)) or 1.0)
+        scale = dynamic * w.reference_length
         self.forces.append({"t": self.time, "step": self.step_count, "body": w.label,
                             "fx": fx, "fy": fy, "cd": fx / scale, "cl": fy / scale,
-                            "cd_pressure": pressure[0] / scale, "cd_friction": shear[0] / scale})
+                            "cd_pressure": pressure[:, 0].sum() / scale,
+                            "cd_friction": shear[:, 0].sum() / scale, "source": "impulse"})
+        if len(w.bodies) > 1:  # each body's own force, from its wall alone
+            for k, body in enumerate(w.bodies):
+                own = dynamic * body.reference_length
+                f = pressure[k] + shear[k]
+                self.forces.append({"t": self.time, "step": self.step_count, "body": str(k),
+                                    "fx": f[0], "fy": f[1], "cd": f[0] / own, "cl": f[1] / own,
+                                    "cd_pressure": pressure[k, 0] / own,
+                                    "cd_friction": shear[k, 0] / own, "source": "wall"})
 
     def remesh(self):
         """Carry the circulations back onto the lattice (remesh.kernel), dropping
@@ -270,7 +280,8 @@ class Simulation:
             "timers": dict(self.timers),
             **({} if self.walls is None else {"forces": bodies.force_summary(
                 self.forces, float(np.hypot(*self.walls.freestream)),
-                self.walls.reference_length)}),
+                self.walls.reference_length,
+                {str(k): b.reference_length for k, b in enumerate(self.walls.bodies)})}),
         }
 
     # ---- checkpoints ----------------------------------------------------------

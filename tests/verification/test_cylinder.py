@@ -99,9 +99,10 @@ def test_cli_writes_the_force_outputs(tmp_path):
     assert (out / "forces.png").stat().st_size > 0
 
 
-def test_two_bodies_share_one_total_force_row():
-    """Two circles side by side: each sheet carries zero circulation, the total stays zero,
-    and forces.csv has one row per step for body "all"."""
+def test_two_bodies_have_a_total_row_and_a_row_each():
+    """Two circles side by side: each sheet carries zero circulation, the total stays zero;
+    forces.csv has per step the impulse's total (body "all") and each body's wall force,
+    which add up to the wall's total, symmetric about y = 0 (equal drag, opposite lift)."""
     data = load_case(CASE).to_dict()
     data["bodies"] = [{"type": "circle", "center": [0.0, 1.5], "radius": 0.5},
                       {"type": "circle", "center": [0.0, -1.5], "radius": 0.5}]
@@ -110,9 +111,16 @@ def test_two_bodies_share_one_total_force_row():
     data["flow"]["viscosity"] = 0.01
     sim = Simulation(sc.from_dict(data))
     sim.run()
-    assert {r["body"] for r in sim.forces} == {"all"} and len(sim.forces) == 5
+    assert [r["body"] for r in sim.forces[:3]] == ["all", "0", "1"] and len(sim.forces) == 15
+    assert {r["source"] for r in sim.forces if r["body"] == "all"} == {"impulse"}
+    total, top, bottom = sim.forces[-3:]
+    wall_total = total["cd_pressure"] + total["cd_friction"]
+    # each body's reference length is its diameter, 1 (the total's is the first body's)
+    assert top["cd"] + bottom["cd"] == pytest.approx(wall_total, rel=1e-12)
+    assert top["cd"] == pytest.approx(bottom["cd"], rel=1e-6)
+    assert top["cl"] == pytest.approx(-bottom["cl"], rel=1e-6) and top["cl"] != 0
     b = sim.blobs
     assert abs(b.circulation.sum()) < 1e-10 * np.abs(b.circulation).sum()
     assert not sim.walls.inside(b.positions).any()
     # symmetric about y = 0: no net lift, drag on both
-    assert sim.forces[-1]["cd"] > 0 and abs(sim.forces[-1]["cl"]) < 1e-3 * sim.forces[-1]["cd"]
+    assert total["cd"] > 0 and abs(total["cl"]) < 1e-3 * total["cd"]
