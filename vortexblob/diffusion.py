@@ -6,6 +6,9 @@ A scheme is built from the viscosity, the `[discretization]` table and the
 - `rates(positions, circulation, core_radius, area)`: (dOmega/dt, d(sigma^2)/dt),
   either of which may be None;
 - `after_step(positions, dt)`: the positions after a step (the random walk moves them);
+- `redistribute(blobs, dt)`: the blobs after a step's redistribution (VRM hands
+  circulation between blobs and inserts and merges them; the others return `blobs`);
+- `report()`: what the scheme counted over the run, for summary.json (JSON-able);
 - `limit(integrator)`: the largest stable diffusion number nu dt / h^2 (inf: none);
 - `refusal(blobs, duration)`: why the scheme cannot run on these blobs, or None;
 - `state()` / `restore(state)`: what a checkpoint must keep (JSON-able).
@@ -49,6 +52,14 @@ class Scheme:
     def after_step(self, positions, dt):
         """Positions after a step of dt; the deterministic schemes leave them alone."""
         return positions
+
+    def redistribute(self, blobs, dt):
+        """The blobs after a step of dt; only VRM changes them here."""
+        return blobs
+
+    def report(self) -> dict:
+        """What the scheme counted over the run (summary.json["diffusion"])."""
+        return {}
 
     def refusal(self, blobs, duration):
         """Why the scheme cannot run on these blobs for `duration`, or None."""
@@ -294,6 +305,55 @@ class CoreSpreading(Scheme):
     def rates(self, positions, circulation, core_radius, area):
         # sigma^2 grows linearly, so every Runge-Kutta method integrates it exactly.
         return None, np.full_like(core_radius, 2.0 * self.viscosity)
+
+
+@register("vrm")
+class VorticityRedistribution(Scheme):
+    """The vorticity redistribution method (`vortexblob.vrm`): after each step every blob
+    hands non-negative fractions of its circulation to its neighbours, carrying the heat
+    kernel's moments to `diffusion.vrm_order` (2, 3 or 4); blobs are inserted where a
+    neighbourhood cannot carry them and merged where they crowd. No lattice, overlap or
+    step limit; blobs below `discretization.threshold` times the strongest keep their
+    circulation."""
+
+    name = "vrm"
+
+    def __init__(self, viscosity, discretization, settings=None):
+        super().__init__(viscosity, discretization, settings)
+        self.order = 2 if settings is None else settings.vrm_order
+        self.threshold = discretization.threshold
+        self.counts = {"steps": 0, "inserted": 0, "inserted_max_per_step": 0, "merged": 0,
+                       "unsolved": 0, "weak_max_per_step": 0}
+
+    def redistribute(self, blobs, dt):
+        from . import vrm
+        from .blobs import Blobs
+
+        if self.viscosity == 0.0 or len(blobs) == 0:
+            return blobs
+        d = self.discretization
+        positions, circulation, step = vrm.redistribute(
+            blobs.positions, blobs.circulation, math.sqrt(self.viscosity * dt), d.spacing,
+            self.order, self.threshold)
+        c = self.counts
+        c["steps"] += 1
+        c["inserted"] += step.inserted
+        c["inserted_max_per_step"] = max(c["inserted_max_per_step"], step.inserted)
+        c["merged"] += step.merged
+        c["unsolved"] += step.unsolved
+        c["weak_max_per_step"] = max(c["weak_max_per_step"], step.weak)
+        n = circulation.size
+        core = float(blobs.core_radius.max())
+        return Blobs(positions, circulation, np.full(n, core), np.full(n, d.spacing ** 2))
+
+    def report(self):
+        return {"vrm_order": self.order, **self.counts}
+
+    def state(self):
+        return {"counts": dict(self.counts)}
+
+    def restore(self, state):
+        self.counts.update(state.get("counts", {}))
 
 
 def get(name):

@@ -125,15 +125,22 @@ def gather(cells, x, y, radius, block, acc, data):
     return acc
 
 
-def pairs(cells: CellList, xs, ys, xt, yt, radius: float):
-    """All (target, source) index pairs closer than `radius`, target-major: for tests."""
+def csr(cells: CellList, xs, ys, xt, yt, radius: float):
+    """(offsets, sources): the sources closer than `radius` to target i are
+    sources[offsets[i]:offsets[i + 1]], in the traversal's fixed order."""
     xs, ys, xt, yt = (np.ascontiguousarray(a, np.float64) for a in (xs, ys, xt, yt))
     counts = np.empty(xt.size, np.int64)
     _count_pairs(xs, ys, xt, yt, radius, cells, counts)
-    offsets = np.concatenate(([0], np.cumsum(counts)))
+    offsets = np.concatenate(([0], np.cumsum(counts))).astype(np.int64)
     sources = np.empty(offsets[-1], np.int64)
     _fill_pairs(xs, ys, xt, yt, radius, cells, offsets, sources)
-    return np.repeat(np.arange(xt.size, dtype=np.int64), counts), sources
+    return offsets, sources
+
+
+def pairs(cells: CellList, xs, ys, xt, yt, radius: float):
+    """All (target, source) index pairs closer than `radius`, target-major: for tests."""
+    offsets, sources = csr(cells, xs, ys, xt, yt, radius)
+    return np.repeat(np.arange(offsets.size - 1, dtype=np.int64), np.diff(offsets)), sources
 
 
 @njit(inline="always", cache=True)

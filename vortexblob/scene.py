@@ -80,6 +80,7 @@ class Diffusion:
     scheme: str = key("auto", one_of("auto", *diffusion.SCHEMES))
     substep: bool = True
     seed: int = key(0, non_negative)
+    vrm_order: int = key(2, one_of(2, 3, 4))
 
 
 @dataclass(frozen=True)
@@ -216,6 +217,15 @@ def from_dict(data: dict, source: str = "<scene>") -> Scene:
         raise SceneError(source, "velocity", "precision", "float32 is the direct sum's "
                          f"storage; with method {v.method!r} it would be ignored: set "
                          "velocity.method = \"direct\" or precision = \"float64\"")
+    if scene.scheme == "vrm" and scene.diffusion.vrm_order == 4 and scene.viscosity > 0:
+        from . import vrm
+
+        number = scene.viscosity * scene.time.dt / scene.discretization.spacing ** 2
+        if number < vrm.MIN_DIFFUSION_NUMBER_ORDER4:
+            raise SceneError(source, "diffusion", "vrm_order", "4 needs nu dt / h^2 >= "
+                             f"{vrm.MIN_DIFFUSION_NUMBER_ORDER4:.4g} (here {number:.3g}): "
+                             "closer blobs carry too little fourth moment; use vrm_order 2 or "
+                             "3, a larger time.dt or a smaller discretization.spacing")
     bodies.check_scene(scene)
     if vortices and diffusion.get(scene.scheme).needs_lattice and \
             all(not v.on_lattice() for v in vortices):

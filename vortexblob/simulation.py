@@ -166,6 +166,11 @@ class Simulation:
         t = self.scene.time
         return t.end if step >= self.n_steps else t.start + step * t.dt
 
+    def advance_to(self, t):
+        """Step until the time reaches t (or time.end)."""
+        while self.time < t - 1e-9 and self.step_count < self.n_steps:
+            self.advance()
+
     def advance(self):
         """One step of time.dt (the last one ends exactly at time.end)."""
         t0, t1 = self.time, self.time_at(self.step_count + 1)
@@ -177,6 +182,9 @@ class Simulation:
             state = self.integrator(self._rates, state, t0 + k * h, h)
         b.positions, b.circulation, b.core_radius = state[0], state[1], np.sqrt(state[2])
         b.positions = self.scheme.after_step(b.positions, t1 - t0)
+        if len(b):
+            with self.timers("diffusion"):
+                self.blobs = b = self.scheme.redistribute(b, t1 - t0)
         if self.walls is not None:
             b.positions = self.walls.reflect(b.positions)
         self.step_count += 1
@@ -272,7 +280,8 @@ class Simulation:
             "invariants": self.invariant_report(),
             "reference_point": [float(c) for c in self.reference.origin],
             "diffusion": {"scheme": s.scheme, "diffusion_number": plan.diffusion_number,
-                          "limit": plan.diffusion_limit, "substeps": plan.substeps},
+                          "limit": plan.diffusion_limit, "substeps": plan.substeps,
+                          **self.scheme.report()},
             "advection": {"rotation_per_step": plan.rotation_per_step,
                           "warning_above": guards.ROTATION_WARNING},
             "initialization": {"asked": s.discretization.initialization,
