@@ -10,10 +10,11 @@ from the initial one. Each run lasts one rotation period of the vortex centre,
 
 from __future__ import annotations
 
-import logging
 import math
+import sys
 
-from vortexblob import Simulation, scene as sc
+import pagekit
+from vortexblob import Simulation, guards, scene as sc
 
 
 def run(rotation, integrator, remesh=5):
@@ -34,17 +35,39 @@ def run(rotation, integrator, remesh=5):
     return steps, (a["final"] - a["initial"]) / a["initial"], sim.errors()["l2"]
 
 
-def main():
-    logging.basicConfig(level=logging.ERROR)
-    print("| rotation / step (rad) | integrator | steps per revolution | angular impulse drift | "
-          "L2 error after one revolution |")
-    print("|---|---|---|---|---|")
-    for rotation in (0.025, 0.05, 0.1, 0.2, 0.4):
+def measure(quick):
+    rotations = (0.05, 0.2) if quick else (0.025, 0.05, 0.1, 0.2, 0.4)
+    rows = []
+    for rotation in rotations:
         for integrator in ("rk2", "rk4"):
             steps, drift, error = run(rotation, integrator)
-            print(f"| {rotation} | {integrator} | {steps} | {drift:+.2e} | {error:.2e} |",
-                  flush=True)
+            rows.append({"rotation": rotation, "integrator": integrator, "steps": steps,
+                         "drift": drift, "l2": error})
+    return {"rows": rows, "warning": guards.ROTATION_WARNING}
+
+
+def render(f):
+    rows = f["rows"]
+    body = [(r["rotation"], r["integrator"], r["steps"], f"{r['drift']:+.2e}",
+             pagekit.e(r["l2"])) for r in rows]
+    rk2 = [r for r in rows if r["integrator"] == "rk2" and r["rotation"] >= 0.1]
+    slope = (pagekit.order([r["rotation"] for r in rk2], [abs(r["drift"]) for r in rk2])
+             if len(rk2) >= 2 else float("nan"))
+    best = min(rows, key=lambda r: r["l2"])
+    worst = max(rows, key=lambda r: r["rotation"])
+    return f"""Inviscid Gaussian vortex (r_c = 0.2), steady; each run lasts one rotation period of
+its centre, remeshed every 5 steps, h = 0.025:
+
+{pagekit.table(["rotation / step (rad)", "integrator", "steps per revolution",
+                "angular impulse drift", "L2 error after one revolution"], body)}
+
+rk2's outward spiral shows in the angular impulse: from 0.1 rad per step up its drift per
+revolution grows as rotation^{slope:.2f} (rotation^3 expected). The field error is smallest
+({pagekit.e(best['l2'])}) at {best['rotation']:g} rad per step and {pagekit.e(worst['l2'])} at
+{worst['rotation']:g} (at small steps the count of M4' remeshes per revolution sets it). The solver
+warns above {f['warning']:g} rad (`guards.ROTATION_WARNING`).
+"""
 
 
 if __name__ == "__main__":
-    main()
+    pagekit.main(sys.modules[__name__])

@@ -1,6 +1,6 @@
 """The Lamb-Oseen error budget: what each part of the method costs, one change at a time.
 
-    python scripts/lamb_oseen_budget.py [--out FILE.md]
+    python scripts/lamb_oseen_budget.py [--quick]
 
 The base is cases/lamb_oseen.toml (Gamma = 1, nu = 0.01, t = 1 -> 2) with pse4, rk4,
 Lambda_4,2 remeshing every 5 steps at h = 0.02, dt = 0.02; each row changes one setting
@@ -10,14 +10,12 @@ the blob field, the blob count and the wall time.
 
 from __future__ import annotations
 
-import argparse
-import logging
-import time
-from pathlib import Path
+import sys
 
+import pagekit
 import vortexblob as vb
 
-CASE = Path(__file__).resolve().parents[1] / "cases" / "lamb_oseen.toml"
+CASE = pagekit.CASES / "lamb_oseen.toml"
 BASE = {"diffusion.scheme": "pse4", "time.integrator": "rk4", "remesh.kernel": "lambda42",
         "remesh.every": 5, "discretization.spacing": 0.02, "time.dt": 0.02}
 ROWS = [
@@ -39,30 +37,48 @@ ROWS = [
 ]
 
 
-def measure(overrides):
-    scene = vb.load_case(CASE, {**BASE, **overrides})
-    t0 = time.perf_counter()
-    sim = vb.Simulation(scene)
-    summary = sim.run()
-    return summary, time.perf_counter() - t0
+def measure(quick):
+    rows = ROWS[:4] if quick else ROWS
+    out = []
+    for label, overrides in rows:
+        s, wall = pagekit.run_scene(vb.load_case(CASE, {**BASE, **overrides}))
+        out.append({"label": label, "l2": s["error"]["l2"], "n_blobs": s["n_blobs"],
+                    "substeps": s["diffusion"]["substeps"], "wall": wall})
+    return {"rows": out, "velocity_tolerance": pagekit.case_value("lamb_oseen",
+                                                                  "velocity.tolerance")}
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path)
-    args = parser.parse_args()
-    logging.basicConfig(level=logging.WARNING)
-    lines = ["| change from the base | L2 error | blobs | sub-steps | wall s |",
-             "|---|---|---|---|---|"]
-    print("\n".join(lines), flush=True)
-    for label, overrides in ROWS:
-        s, wall = measure(overrides)
-        lines.append(f"| {label} | {s['error']['l2']:.2e} | {s['n_blobs']} | "
-                     f"{s['diffusion']['substeps']} | {wall:.1f} |")
-        print(lines[-1], flush=True)
-    if args.out:
-        args.out.write_text("\n".join(lines) + "\n")
+def render(f):
+    r = {row["label"]: row for row in f["rows"]}
+    body = [(x["label"], pagekit.e(x["l2"]), x["n_blobs"], x["substeps"], f"{x['wall']:.1f}")
+            for x in f["rows"]]
+    text = f"""The shipped physics of `cases/lamb_oseen.toml` (Gamma = 1, nu = 0.01, t = 1 -> 2) with
+pse4, rk4, Lambda_4,2 every 5 steps at h = 0.02, dt = 0.02 (velocity by the case's `auto`
+at tolerance {f['velocity_tolerance']:g}), one setting changed per row (wall seconds of each run in
+one process):
+
+{pagekit.table(["change from the base", "L2 error", "blobs", "sub-steps", "wall s"], body)}
+"""
+    if len(r) < len(ROWS):
+        return text
+    e = {k: v["l2"] for k, v in r.items()}
+    h = (0.03, 0.02, 0.015)
+    local = pagekit.local_orders(h, [e["h = 0.03"], e["base"], e["h = 0.015, dt = 0.0125"]])
+    return text + f"""
+Read one part at a time: the initial field costs {pagekit.e(e['initial field only (t = start)'], 1)}
+(exact initialisation; sampling costs {pagekit.e(e['sampled initialisation'], 1)}, the O(sigma^2)
+smoothing); the remeshing kernel {pagekit.e(e["M4' remeshing"], 1)} with M4', against
+{pagekit.e(e['base'], 2)} with Lambda_4,2 every 5 steps ({pagekit.e(e['remesh every 2 steps'], 2)} every 2,
+{pagekit.e(e['remesh every 10 steps'], 2)} every 10); without remeshing the distorted lattice costs
+{pagekit.e(e['never remeshed'], 1)}; the time integrator: rk4 at dt = 0.01 gives
+{pagekit.e(e['rk4, dt = 0.01'], 2)} against {pagekit.e(e['base'], 2)} at 0.02, rk2 {pagekit.e(e['rk2'], 1)}; the
+scheme the rest: pse4's O(sigma^4) sets the floor ({pagekit.e(e['h = 0.03'], 2)} at h = 0.03,
+{pagekit.e(e['base'], 2)} at 0.02, {pagekit.e(e['h = 0.015, dt = 0.0125'], 2)} at 0.015: local orders
+{local[0]:.2f} and {local[1]:.2f}), pse costs {pagekit.e(e['pse (second order)'], 1)} and sph
+{pagekit.e(e["sph (the paper's)"], 1)} (second order); overlap 1.5 costs
+{e['overlap 1.5'] / e['base']:.1f}x the error of overlap 1 (1.5^4 = 5.1 for sigma^4).
+"""
 
 
 if __name__ == "__main__":
-    main()
+    pagekit.main(sys.modules[__name__])

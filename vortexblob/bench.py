@@ -290,7 +290,8 @@ def crossover(rows, tolerance):
     return (faster[0] if faster else None), coef
 
 
-def report(rows, steps) -> str:
+def velocity_report(rows) -> str:
+    """The velocity table of bench.csv and the speed ratios it implies, as Markdown."""
     lines = ["| method | N | tolerance | median s | repeats | pairs / s | relative error | "
              "peak MiB |", "|---|---|---|---|---|---|---|---|"]
     for r in rows:
@@ -319,14 +320,23 @@ def report(rows, steps) -> str:
                     and int(r["n"]) >= 200_000:
                 lines.append(f"  - N = {r['n']}: FMM total / bare pyfmmlib = "
                              f"{float(r['seconds']) / pairs[int(r['n'])]:.3f}")
-    lines += ["", "| N | spacing | method | step s | velocity s | diffusion s | remesh s | peak MiB |",
-              "|---|---|---|---|---|---|---|---|"]
+    return "\n".join(lines) + "\n"
+
+
+def step_report(steps) -> str:
+    """The table of steps.csv as Markdown."""
+    lines = ["| N | spacing | method | step s | velocity s | diffusion s | remesh s | peak MiB |",
+             "|---|---|---|---|---|---|---|---|"]
     for r in steps:
         lines.append(f"| {r['n']} | {r['spacing']} | {r['method']} | "
                      f"{float(r['step_seconds']):.3g} | {float(r['velocity_seconds']):.3g} | "
                      f"{float(r['diffusion_seconds']):.3g} | {float(r['remesh_seconds']):.3g} | "
                      f"{float(r['peak_memory_mib']):.0f} |")
     return "\n".join(lines) + "\n"
+
+
+def report(rows, steps) -> str:
+    return velocity_report(rows) + "\n" + step_report(steps)
 
 
 def plot(out: Path):

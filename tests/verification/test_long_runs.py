@@ -15,8 +15,7 @@ def scene(scheme, remesh):
 def errors_at(sim, marks):
     out = []
     for t in marks:
-        while sim.time < t - 1e-9:
-            sim.advance()
+        sim.advance_to(t)
         out.append(sim.errors()["l2"])
     return out
 
