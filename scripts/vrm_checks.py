@@ -61,6 +61,8 @@ def measure(quick):
         "jitter": [run(s, 0.02, 0.02, jitter=0.3) for s in ("vrm", "pse", "sph")],
         "large": [run("vrm", 0.01, 0.1, order=o) for o in (2, 4)],
         "remeshed": [run("vrm", 0.02, 0.02, remesh=5), run("pse", 0.02, 0.02, remesh=5)],
+        "remeshed_in_dt": [run("vrm", 0.02, dt, remesh=5) for dt in dts]
+        + [run("vrm", 0.02, 0.04, order=4, remesh=5)],
         # ten blob-core diffusion times sigma^2 / nu at h = sigma = 0.02
         "count": run("vrm", 0.02, 0.02, end=1.0 + 10 * 0.02 ** 2 / 0.01),
     }
@@ -79,7 +81,7 @@ def render(f):
                 pagekit.g(r["step_median"]), f"{r['circulation']:.1e}")
 
     rows = (f["in_dt"] + f["in_dt_order3"] + f["in_h"] + f["pse_in_h"] + f["pse4_in_h"]
-            + f["jitter"] + f["large"] + f["remeshed"] + [f["count"]])
+            + f["jitter"] + f["large"] + f["remeshed"] + f["remeshed_in_dt"] + [f["count"]])
     table = pagekit.table(["scheme", "order", "h", "dt", "nu dt / h^2", "jitter / h",
                            "remesh every", "L2 at the end", "blobs start / end / max",
                            "inserted", "merged", "unsolved", "median step s",
@@ -105,7 +107,10 @@ unless the row says; blob counts at the start, the end and their largest; `inser
   at the end, pse {pagekit.e(pse_h['l2'])} with {pse_h['blobs_end']}: vrm is
   {pse_h['l2'] / vrm_h['l2']:.2g}x as accurate; median step {pagekit.g(vrm_h['step_median'])} s against
   {pagekit.g(pse_h['step_median'])} s ({vrm_h['step_median'] / pse_h['step_median']:.2g}x the cost).
-- Remeshed every 5 steps (M4'): vrm {pagekit.e(rv['l2'])}, pse {pagekit.e(rp['l2'])}.
+- Remeshed every 5 steps (M4'): vrm {pagekit.e(rv['l2'])}, pse {pagekit.e(rp['l2'])}; vrm at dt =
+  {', '.join(f"{r['dt']:g}" for r in f['remeshed_in_dt'][:-1])}: {', '.join(pagekit.e(r['l2']) for r in f['remeshed_in_dt'][:-1])}
+  (never remeshed: {', '.join(pagekit.e(r['l2']) for r in f['in_dt'])}), vrm_order 4 at dt = 0.04:
+  {pagekit.e(f['remeshed_in_dt'][-1]['l2'])}.
 - Jittered start (0.3 h): vrm {pagekit.e(jv['l2'])}, pse {pagekit.e(jp['l2'])}, sph {pagekit.e(js['l2'])}
   {'(sph stopped: ' + js['stopped'] + ')' if js['stopped'] else ''}.
 - At nu dt / h^2 = {large[0]['number']:.3g} (h = 0.01, dt = 0.1: ten times pse's rk2 limit at overlap 1):
