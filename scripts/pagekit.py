@@ -90,9 +90,16 @@ def run_scene(scene) -> tuple[dict, float]:
 def run_case(name, overrides=None, out=None) -> dict:
     """Run cases/NAME.toml with `--set` style overrides into `out` (a temporary folder
     when None) and return its summary.json as written."""
-    from vortexblob import Simulation, load_case
+    from vortexblob import load_case
 
-    scene = load_case(CASES / f"{name}.toml", overrides or {})
+    return run_to_summary(load_case(CASES / f"{name}.toml", overrides or {}), out)
+
+
+def run_to_summary(scene, out=None) -> dict:
+    """Run a scene with its outputs into `out` (a temporary folder when None) and return
+    the summary.json it wrote."""
+    from vortexblob import Simulation
+
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(out or tmp)
         Simulation(scene).run(out=folder, force=True)

@@ -7,14 +7,11 @@ Also the Kirchhoff rate at a wider edge (the sharp-edged rate is the limit of th
 """
 
 import copy
-import json
 import sys
-import tempfile
 import tomllib
-from pathlib import Path
 
 import pagekit
-from vortexblob import Simulation, scene as sc, theories
+from vortexblob import scene as sc, theories
 
 SCENES = ["lamb_oseen", "lamb_oseen_fine", "freestream", "corotating_pair", "dipole",
           "kirchhoff_ellipse", "vortex_merger"]
@@ -25,9 +22,7 @@ def kirchhoff(edge, spacing):
     case = copy.deepcopy(case)
     case["vortices"][0]["edge"] = edge
     case["discretization"]["spacing"] = spacing
-    with tempfile.TemporaryDirectory() as tmp:
-        Simulation(sc.from_dict(case, "<page>")).run(out=Path(tmp), force=True)
-        return json.loads((Path(tmp) / "summary.json").read_text())
+    return pagekit.run_to_summary(sc.from_dict(case, "<page>"))
 
 
 def measure(quick):

@@ -16,6 +16,13 @@ class Blobs:
     core_radius: np.ndarray
     area: np.ndarray
 
+    @classmethod
+    def on_lattice(cls, positions, circulation, core_radius, spacing) -> "Blobs":
+        """Blobs of one core radius, each carrying the lattice cell's area spacing^2."""
+        n = circulation.size
+        return cls(positions, circulation, np.full(n, float(core_radius)),
+                   np.full(n, spacing * spacing))
+
     def __len__(self) -> int:
         return self.circulation.size
 

@@ -342,9 +342,7 @@ class VorticityRedistribution(Scheme):
         c["merged"] += step.merged
         c["unsolved"] += step.unsolved
         c["weak_max_per_step"] = max(c["weak_max_per_step"], step.weak)
-        n = circulation.size
-        core = float(blobs.core_radius.max())
-        return Blobs(positions, circulation, np.full(n, core), np.full(n, d.spacing ** 2))
+        return Blobs.on_lattice(positions, circulation, blobs.core_radius.max(), d.spacing)
 
     def report(self):
         return {"vrm_order": self.order, **self.counts}

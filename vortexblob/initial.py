@@ -389,8 +389,7 @@ def make_blobs(scene) -> Blobs:
         circulation = np.concatenate([circulation, [v.circulation for v in singles]])
     n = circulation.size
     log.info("made %d blobs (spacing %g, core %g)", n, h, sigma)
-    return Blobs(points.astype(float), circulation.astype(float), np.full(n, sigma),
-                 np.full(n, h * h))
+    return Blobs.on_lattice(points.astype(float), circulation.astype(float), sigma, h)
 
 
 #: Van Cittert iterations that make the blob sum reproduce a sampled field.

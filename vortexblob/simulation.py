@@ -110,8 +110,7 @@ class Simulation:
 
     def _lattice_blobs(self, positions, circulation):
         d = self.scene.discretization
-        n = circulation.size
-        return Blobs(positions, circulation, np.full(n, d.core_radius), np.full(n, d.spacing ** 2))
+        return Blobs.on_lattice(positions, circulation, d.core_radius, d.spacing)
 
     # ---- fields ---------------------------------------------------------------
 
@@ -236,9 +235,8 @@ class Simulation:
         b = self.blobs
         positions, circulation = remesh.remesh(b.positions, b.circulation, d.spacing,
                                                d.threshold, self.scene.remesh.kernel)
-        n = circulation.size
         core = float(b.core_radius.max()) if len(b) else d.core_radius
-        self.blobs = Blobs(positions, circulation, np.full(n, core), np.full(n, d.spacing ** 2))
+        self.blobs = Blobs.on_lattice(positions, circulation, core, d.spacing)
 
     # ---- diagnostics ----------------------------------------------------------
 

@@ -465,8 +465,9 @@ def redistribute(positions, circulation, h_nu, spacing, order=2, threshold=0.0):
                                   width2, radius, ring_sites(), ring, max_ins, new_x,
                                   new_y, out_target, out_frac, out_start)
     # every blob's circulation to its targets, summed in blob order
-    ok = np.repeat(status != 1, np.diff(offsets))
-    owner = np.repeat(np.arange(n), np.diff(offsets))
+    counts = np.diff(offsets)
+    ok = np.repeat(status != 1, counts)
+    owner = np.repeat(np.arange(n), counts)
     fail_owner = np.repeat(failed, np.diff(out_start))
     targets = np.concatenate((sources[ok], out_target[:out_start[-1]]))
     amounts = np.concatenate((strength[owner[ok]] * frac[ok],

@@ -49,8 +49,9 @@ def test_the_edge_of_the_vorticity_gets_new_blobs_and_the_interior_none():
     q, c, report = vrm.redistribute(p, g, np.sqrt(0.5) * h, h, 2, threshold=1e-12)
     assert report.inserted > 0
     old = np.linalg.norm(p, axis=1).max()
-    new = np.linalg.norm(q[len(g):], axis=1) if report.merged == 0 else None
-    assert new is None or new.min() > 0.5 * old
+    lattice = {tuple(np.round(x, 12)) for x in p}
+    new = np.array([x for x in q if tuple(np.round(x, 12)) not in lattice])
+    assert len(new) > 0 and np.linalg.norm(new, axis=1).min() > 0.5 * old
 
 
 def test_weak_blobs_keep_their_circulation():
