@@ -314,7 +314,9 @@ class VorticityRedistribution(Scheme):
     kernel's moments to `diffusion.vrm_order` (2, 3 or 4); blobs are inserted where a
     neighbourhood cannot carry them and merged where they crowd. No lattice, overlap or
     step limit; blobs below `discretization.threshold` times the strongest keep their
-    circulation."""
+    circulation. Each blob's moments are exact, the received sums are not: on a sheared,
+    never-remeshed blob set a uniform field comes out of a step with noise at the blobs'
+    scale (scripts/vrm_overlap.py measures it), which blobs of overlap 2 average out."""
 
     name = "vrm"
 
@@ -323,7 +325,7 @@ class VorticityRedistribution(Scheme):
         self.order = 2 if settings is None else settings.vrm_order
         self.threshold = discretization.threshold
         self.counts = {"steps": 0, "inserted": 0, "inserted_max_per_step": 0, "merged": 0,
-                       "unsolved": 0, "weak_max_per_step": 0}
+                       "unsolved": 0, "weak_max_per_step": 0, "least_norm": 0, "nnls": 0}
 
     def redistribute(self, blobs, dt):
         from . import vrm
@@ -342,6 +344,8 @@ class VorticityRedistribution(Scheme):
         c["merged"] += step.merged
         c["unsolved"] += step.unsolved
         c["weak_max_per_step"] = max(c["weak_max_per_step"], step.weak)
+        for name, count in zip(("least_norm", "nnls"), step.paths):
+            c[name] += count
         return Blobs.on_lattice(positions, circulation, blobs.core_radius.max(), d.spacing)
 
     def report(self):

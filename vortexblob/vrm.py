@@ -246,12 +246,13 @@ def _nnls(A, b, f):
 
 @njit(cache=True)
 def _fractions(dx, dy, px, py, b, inv_radius, width2, f):
-    """Fractions of a blob over neighbours at offsets (dx, dy): True if exact and
-    non-negative (f then holds them)."""
+    """Fractions of a blob over neighbours at offsets (dx, dy) (its own among them):
+    the path that gave an exact non-negative solution (f then holds it): 1 the
+    least-norm solution, 2 NNLS; 0 none."""
     m = dx.size
     K = b.size
     if m == 0:
-        return False
+        return 0
     A = np.empty((K, m))
     w = np.empty(m)
     for j in range(m):
@@ -261,17 +262,20 @@ def _fractions(dx, dy, px, py, b, inv_radius, width2, f):
             A[k, j] = u ** px[k] * v ** py[k]
         w[j] = math.exp(-(dx[j] * dx[j] + dy[j] * dy[j]) / width2)
     if m >= K and _least_norm(A, w, b, f):
-        return True
-    return _nnls(A, b, f)
+        return 1
+    if _nnls(A, b, f):
+        return 2
+    return 0
 
 
 # ---- the step -------------------------------------------------------------------
 
 @njit(parallel=True, cache=True)
 def _solve_all(x, y, strength, weak, offsets, sources, px, py, b, inv_radius, width2, frac,
-               status):
+               status, path):
     """Fractions of every blob over its neighbour list (CSR offsets / sources). status:
-    0 solved, 1 no exact non-negative solution, 2 too weak (keeps its circulation)."""
+    0 solved, 1 no exact non-negative solution, 2 too weak (keeps its circulation); path:
+    the solution's path of `_fractions` (1, 2), 0 where none."""
     for i in prange(x.size):
         k0, k1 = offsets[i], offsets[i + 1]
         if abs(strength[i]) < weak:
@@ -286,7 +290,8 @@ def _solve_all(x, y, strength, weak, offsets, sources, px, py, b, inv_radius, wi
             dx[k] = x[sources[k0 + k]] - x[i]
             dy[k] = y[sources[k0 + k]] - y[i]
         f = np.empty(m)
-        if _fractions(dx, dy, px, py, b, inv_radius, width2, f):
+        path[i] = _fractions(dx, dy, px, py, b, inv_radius, width2, f)
+        if path[i] > 0:
             frac[k0:k1] = f
             status[i] = 0
         else:
@@ -347,7 +352,7 @@ def _insert_all(x, y, cells, failed, offsets, sources, px, py, b, inv_radius, wi
             dx = tx[:m] - x[i]
             dy = ty[:m] - y[i]
             f = np.empty(m)
-            if _fractions(dx, dy, px, py, b, inv_radius, width2, f):
+            if _fractions(dx, dy, px, py, b, inv_radius, width2, f) > 0:
                 solved = True
                 break
             if n_new >= new_x.size or m >= cap:
@@ -422,7 +427,8 @@ def _neighbour_lists(x, y, radius):
 @dataclass
 class StepReport:
     """What one redistribution did: blobs solved as they stood, by insertion, left
-    unsolved, too weak to diffuse; blobs inserted and merged; blobs before and after."""
+    unsolved, too weak to diffuse; blobs inserted and merged; blobs before and after;
+    the blobs solved as they stood by each path (least-norm, NNLS)."""
     solved: int
     inserted_for: int
     unsolved: int
@@ -431,6 +437,7 @@ class StepReport:
     merged: int
     before: int
     after: int
+    paths: tuple = (0, 0)
 
 
 def redistribute(positions, circulation, h_nu, spacing, order=2, threshold=0.0):
@@ -449,8 +456,9 @@ def redistribute(positions, circulation, h_nu, spacing, order=2, threshold=0.0):
     cells, offsets, sources = _neighbour_lists(x, y, radius)
     frac = np.empty(sources.size)
     status = np.empty(n, np.int64)
+    path = np.zeros(n, np.int64)
     _solve_all(x, y, strength, weak, offsets, sources, px, py, b, 1.0 / radius, width2,
-               frac, status)
+               frac, status, path)
     failed = np.flatnonzero(status == 1)
     max_ins = MAX_INSERTIONS
     capacity = failed.size * max_ins
@@ -484,5 +492,6 @@ def redistribute(positions, circulation, h_nu, spacing, order=2, threshold=0.0):
                     MERGE_WEAK * float(np.abs(new_strength).max()))
     keep = alive & (new_strength != 0.0)
     report = StepReport(int((status == 0).sum()), int(failed.size - unsolved), int(unsolved),
-                        int((status == 2).sum()), int(n_new), int(merged), n, int(keep.sum()))
+                        int((status == 2).sum()), int(n_new), int(merged), n, int(keep.sum()),
+                        tuple(int(c) for c in np.bincount(path, minlength=3)[1:]))
     return np.column_stack((all_x[keep], all_y[keep])), new_strength[keep], report

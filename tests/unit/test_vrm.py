@@ -101,3 +101,24 @@ def test_order_4_below_its_diffusion_number_is_refused_naming_the_key():
     case["time"]["dt"] = 0.5
     case["time"]["end"] = 1.0
     assert sc.from_dict(case).diffusion.vrm_order == 4
+
+
+@pytest.mark.parametrize("number", [0.25, 1.0])
+def test_a_uniform_field_stays_uniform_on_the_lattice_and_not_on_a_sheared_set(number):
+    """The receiving side of a step: on the lattice the received circulation of a uniform
+    field is one (the fractions' symmetry); on a sheared set it is not (the noise that
+    scripts/vrm_overlap.py measures). Every blob solved as it stood counts once in the
+    least-norm and NNLS paths."""
+    h = 0.05
+    i, j = np.meshgrid(np.arange(-20, 21), np.arange(-20, 21), indexing="ij")
+    p = np.column_stack((i.ravel(), j.ravel())) * h
+    inner = np.hypot(*p.T) < 0.6
+    _, c, report = vrm.redistribute(p, np.ones(len(p)), np.sqrt(number) * h, h, 2)
+    assert np.abs(c[:len(p)][inner] - 1.0).max() < 1e-12
+    assert sum(report.paths) == report.solved
+    angle = 2.0 * np.hypot(*p.T)  # a shear: each ring turned by twice its radius
+    cos, sin = np.cos(angle), np.sin(angle)
+    sheared = np.column_stack((cos * p[:, 0] - sin * p[:, 1], sin * p[:, 0] + cos * p[:, 1]))
+    _, c, report = vrm.redistribute(sheared, np.ones(len(p)), np.sqrt(number) * h, h, 2)
+    assert np.abs(c[:len(p)][inner] - 1.0).std() > 1e-3
+    assert sum(report.paths) == report.solved
