@@ -601,6 +601,53 @@ class Walls:
                            np.concatenate((circulation, shed)), self.spacing)
 
 
+class WakeCut:
+    """The far-wake cut (`flow.wake_length`): blobs farther downstream than `length` past
+    the bodies' rearmost point (along the free stream) leave the run at the end of a step.
+    Their circulation and impulse are kept, the impulse as if the removed blobs went on
+    with the free stream (far from the bodies they move with it), so the impulse force
+    has no jump when blobs leave: the removed blobs add -d/dt of sum Omega (y, -x) with
+    x moving at U, (0, U_x sum Omega) for a stream along x, and nothing to the drag."""
+
+    def __init__(self, walls, length):
+        u = np.asarray(walls.freestream, float)
+        self.velocity = u
+        self.direction = u / np.hypot(*u)
+        rear = max(float((b.nodes @ self.direction).max()) for b in walls.bodies)
+        self.limit = rear + float(length)
+        self.removed = 0
+        self.circulation = 0.0
+        self.absolute = 0.0
+        self.impulse = np.zeros(2)
+
+    def apply(self, positions, circulation, dt):
+        """(positions, circulation) of the blobs that stay, after the removed ones of the
+        earlier steps moved on by dt with the free stream."""
+        self.impulse += self.circulation * dt * np.array([self.velocity[1], -self.velocity[0]])
+        far = positions @ self.direction > self.limit
+        if far.any():
+            self.impulse += impulse(positions[far], circulation[far])
+            self.circulation += float(circulation[far].sum())
+            self.absolute += float(np.abs(circulation[far]).sum())
+            self.removed += int(far.sum())
+            positions, circulation = positions[~far], circulation[~far]
+        return positions, circulation
+
+    def state(self) -> dict:
+        return {"removed": self.removed, "circulation": self.circulation,
+                "absolute": self.absolute, "impulse": [float(c) for c in self.impulse]}
+
+    def restore(self, state: dict):
+        self.removed = int(state["removed"])
+        self.circulation = float(state["circulation"])
+        self.absolute = float(state["absolute"])
+        self.impulse = np.asarray(state["impulse"], float)
+
+    def report(self) -> dict:
+        """What summary.json says of the cut."""
+        return {"x_limit_along_stream": self.limit, **self.state()}
+
+
 def surface_forces(panels, gamma, dt, wall_vorticity, viscosity):
     """((K, 2) pressure forces, (K, 2) shear forces) on each of the K bodies from the wall
     itself, rho = 1. At a wall at rest dp/ds = nu d omega / dn (s counter-clockwise, n into
@@ -788,7 +835,13 @@ def check_scene(scene):
     """Refuse what the bodies of a scene cannot do, naming the table and key."""
     source = scene.source
     if not scene.bodies:
+        if scene.flow.wake_length > 0:
+            raise SceneError(source, "flow", "wake_length", "cuts the wake behind bodies; a "
+                             "scene without [[bodies]] has none (set it to 0)")
         return
+    if scene.flow.wake_length > 0 and not scene.flow.has_freestream:
+        raise SceneError(source, "flow", "wake_length", "is measured along the free stream; "
+                         "set flow.freestream or wake_length = 0")
     if scene.viscosity <= 0:
         raise SceneError(source, "flow", "viscosity", "a scene with bodies needs a viscosity "
                          "> 0: the no-slip wall makes vorticity by diffusion")

@@ -123,13 +123,14 @@ class Watch:
         self.start = start
         self.plan = plan
 
-    def check(self, blobs, reference, step, t):
+    def check(self, blobs, reference, step, t, removed=0.0):
         """Raise NumericalFailure if the blobs after `step` (at time t) went wrong;
-        `reference` holds the origin, the initial invariants and their scales."""
+        `reference` holds the origin, the initial invariants and their scales; `removed`
+        is the circulation that left the run on purpose (a wake cut)."""
         for name in ("positions", "circulation", "core_radius"):
             if not np.all(np.isfinite(getattr(blobs, name))):
                 raise NumericalFailure(f"non-finite {name}: the run blew up", step, t)
-        total = float(blobs.circulation.sum())
+        total = float(blobs.circulation.sum()) + removed
         drift = abs(total - reference.invariants["circulation"]) / reference.scales["circulation"]
         if drift > CIRCULATION_DRIFT_LIMIT:
             raise NumericalFailure(

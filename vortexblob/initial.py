@@ -102,9 +102,11 @@ class GaussianElement(Element):
         return sum(np.abs(gaussian_vorticity(points, g, c, core2)) for g, c in self.parts())
 
     def extent(self, scene, level: float) -> float:
-        """Radius about `center` beyond which the envelope stays below `level` at start and end."""
+        """Radius about `center` beyond which the envelope stays below `level` at start and
+        end (with bodies at the start alone: their scenes remesh every step, and the
+        lattice grows with the field)."""
         radius = 0.0
-        for t in (scene.time.start, scene.time.end):
+        for t in (scene.time.start,) if scene.bodies else (scene.time.start, scene.time.end):
             core2 = self.core2_at(scene, t)
             ratio = self.peak(scene, t) / level
             if ratio > 1.0:

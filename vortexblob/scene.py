@@ -40,6 +40,9 @@ class Flow:
     freestream: tuple[float, float] = key((0.0, 0.0))
     #: how the free stream starts with bodies: "impulsive", on from time.start
     start: str = key("impulsive", one_of("impulsive"))
+    #: with bodies: blobs farther than this downstream of the bodies' rearmost point
+    #: (along the free stream) leave the run (bodies.WakeCut); 0 keeps every blob
+    wake_length: float = key(0.0, non_negative)
 
     @property
     def has_freestream(self) -> bool:

@@ -95,6 +95,8 @@ class Simulation:
         #: the rows of forces.csv (recorder.FORCE_COLUMNS)
         self.forces = []
         self.last_impulse = bodies.impulse(self.blobs.positions, self.blobs.circulation)
+        self.cut = bodies.WakeCut(walls, scene.flow.wake_length) \
+            if scene.flow.wake_length > 0 else None
         return walls
 
     def _wall_vorticity(self):
@@ -188,7 +190,9 @@ class Simulation:
             b.positions = self.walls.reflect(b.positions)
         self.step_count += 1
         self.time = t1
-        self.watch.check(b, self.reference, self.step_count, self.time)
+        self.watch.check(b, self.reference, self.step_count, self.time,
+                         removed=0.0 if self.walls is None or self.cut is None
+                         else self.cut.circulation)
         every = self.scene.remesh.every
         if self.walls is not None:
             with self.timers("remesh"):
@@ -207,8 +211,12 @@ class Simulation:
         self.blobs = self._lattice_blobs(*w.onto_fluid_nodes(b.positions, b.circulation))
         gamma = self.wall_sheet()  # the slip of the blobs as they stand, all in the fluid
         positions, circulation = w.emit(self.blobs.positions, self.blobs.circulation, gamma)
+        impulse = np.zeros(2)
+        if self.cut is not None:
+            positions, circulation = self.cut.apply(positions, circulation, dt)
+            impulse = self.cut.impulse.copy()
         self.blobs = self._lattice_blobs(positions, circulation)
-        impulse = bodies.impulse(positions, circulation)
+        impulse += bodies.impulse(positions, circulation)
         fx, fy = -(impulse - self.last_impulse) / dt
         self.last_impulse = impulse
         pressure, shear = bodies.surface_forces(w.panels, gamma, dt, self._wall_vorticity(),
@@ -285,6 +293,8 @@ class Simulation:
             "initialization": {"asked": s.discretization.initialization,
                                "vortices": [v.initialization(s) for v in s.vortices]},
             "timers": dict(self.timers),
+            **({} if self.walls is None or self.cut is None else
+               {"wake_cut": self.cut.report()}),
             **({} if self.walls is None else {"forces": bodies.force_summary(
                 self.forces, float(np.hypot(*self.walls.freestream)),
                 self.walls.reference_length,
@@ -306,7 +316,8 @@ class Simulation:
                 "scales": np.str_(json.dumps(ref.scales)),
                 **({} if self.walls is None else
                    {"forces": np.str_(json.dumps(self.forces)),
-                    "last_impulse": self.last_impulse})}
+                    "last_impulse": self.last_impulse,
+                    "wake_cut": np.str_(json.dumps(self.cut.state() if self.cut else None))})}
 
     def restore(self, state: dict):
         import json
@@ -322,6 +333,8 @@ class Simulation:
         if self.walls is not None:
             self.forces = json.loads(str(state["forces"]))
             self.last_impulse = state["last_impulse"].copy()
+            if self.cut is not None:
+                self.cut.restore(json.loads(str(state["wake_cut"])))
 
     # ---- the run --------------------------------------------------------------
 

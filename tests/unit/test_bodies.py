@@ -159,11 +159,43 @@ def with_(**changes):
     ({"flow__viscosity": 0.0}, "flow", "viscosity"),
     ({"bodies": [{"type": "naca4", "code": "12"}]}, "bodies[0]", "code"),
     ({"bodies": [{"type": "sphere"}]}, "bodies[0]", "type"),
+    ({"flow__wake_length": -1.0}, "flow", "wake_length"),
+    ({"flow__wake_length": 5.0, "flow__freestream": [0.0, 0.0]}, "flow", "wake_length"),
 ])
 def test_bad_bodies_are_refused_naming_the_key(changes, table, key):
     with pytest.raises(sc.SceneError) as err:
         sc.from_dict(with_(**changes))
     assert (err.value.table, err.value.key) == (table, key)
+
+
+def test_a_wake_cut_needs_bodies():
+    with pytest.raises(sc.SceneError) as err:
+        sc.from_dict({"name": "v", "flow": {"viscosity": 0.01, "wake_length": 3.0},
+                      "vortices": [{"type": "gaussian", "circulation": 1.0, "core_radius": 0.2}],
+                      "discretization": {"spacing": 0.05}, "time": {"end": 0.1, "dt": 0.01}})
+    assert (err.value.table, err.value.key) == ("flow", "wake_length")
+
+
+def test_wake_cut_keeps_the_impulse_of_blobs_that_move_on_with_the_stream():
+    """Blobs carried by the free stream alone: the impulse the cut keeps plus that of the
+    blobs left is the impulse of all of them, at every step (exact bookkeeping)."""
+    u = np.array([0.8, 0.3])
+    walls = bodies.Walls([bodies.circle(spacing=0.1)], 0.1, 0.01, 0.05, u)
+    cut = bodies.WakeCut(walls, 2.0)
+    rng = np.random.default_rng(5)
+    every = rng.uniform(-1.0, 4.0, (500, 2))
+    omega = rng.normal(size=500)
+    kept, kept_omega = every, omega
+    dt = 0.05
+    for _ in range(80):
+        every = every + u * dt
+        kept, kept_omega = cut.apply(kept + u * dt, kept_omega, dt)
+        assert (kept @ cut.direction <= cut.limit).all()
+        total = cut.impulse + bodies.impulse(kept, kept_omega)
+        assert np.allclose(total, bodies.impulse(every, omega), rtol=0, atol=1e-11)
+    assert cut.removed > 250
+    assert cut.circulation + kept_omega.sum() == pytest.approx(omega.sum(), abs=1e-11)
+    assert cut.limit == pytest.approx(1.0 + 2.0, abs=2e-3)  # the circle's rear point along u
 
 
 def test_a_scene_with_bodies_needs_no_vortices_and_round_trips():

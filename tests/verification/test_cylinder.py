@@ -65,8 +65,32 @@ def test_case_overrides_keep_a_valid_scene():
         cylinder(550, 0.0085, 1.0, **{"diffusion.scheme": "sph"})
 
 
-def test_restart_continues_the_forces_exactly():
-    scene = cylinder(100, 0.05, 0.12, dt=0.02)
+def test_wake_cut_keeps_circulation_and_the_impulse_force():
+    """Blobs 0.5 behind the cylinder leave (flow.wake_length): blobs plus removed keep zero
+    circulation, none stays past the cut, and the impulse drag, with the removed blobs'
+    impulse kept, still agrees with the wall's pressure and shear as without the cut
+    (a dropped impulse would jump by the removed sum Omega y at every step)."""
+    ratios = []
+    for cut in (0.0, 0.5):
+        sim = Simulation(cylinder(100, 0.05, 2.0, dt=0.05, **{"flow.wake_length": cut}))
+        for _ in range(sim.n_steps):
+            sim.advance()
+            b = sim.blobs
+            removed = sim.cut.circulation if cut else 0.0
+            assert abs(b.circulation.sum() + removed) < 1e-10 * np.abs(b.circulation).sum()
+            if cut:
+                assert (b.positions[:, 0] <= sim.cut.limit).all()
+        rows = sim.forces[2:]
+        ratios.append(np.array([r["cd"] / (r["cd_pressure"] + r["cd_friction"]) for r in rows]))
+    assert sim.cut.removed > 1000
+    # at this coarse spacing the two estimates differ by up to 9.4 % (step 2), 4.8 % at T = 2
+    assert np.abs(ratios[0] - 1.0).max() < 0.1 and np.abs(ratios[1] - 1.0).max() < 0.1
+    assert np.abs(ratios[1] - ratios[0]).max() < 0.02
+
+
+@pytest.mark.parametrize("wake_length", [0.0, 0.3])
+def test_restart_continues_the_forces_exactly(wake_length):
+    scene = cylinder(100, 0.05, 0.12, dt=0.02, **{"flow.wake_length": wake_length})
     whole = Simulation(scene)
     for _ in range(6):
         whole.advance()

@@ -1,0 +1,93 @@
+"""The periodic shedding behind a circular cylinder: mean drag and Strouhal number from the
+forces.csv of a run of cases/cylinder_re100.toml (a run still going is read to its last
+output step).
+
+    python scripts/cylinder_shedding.py RUN_DIR [--periods N]
+
+The lift's mean crossings give the periods; the last N whole periods (4 by default) are
+the window. The window is called periodic when the lift's peak-to-peak swing of each of
+its periods is within PERIODIC_SPREAD of their mean. Printed: the Reynolds number, the
+blobs and wall time, the window, the Strouhal number f D / U, the mean drag over the window
+from the impulse (cd) and from the wall's pressure and shear, the drag and lift swings,
+and the issue's targets (mean C_D 1.33 to 1.37, St 0.164 +- 0.006).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+
+from vortexblob import io
+
+#: The largest spread of the periods' lift swings, relative to their mean, of a window
+#: called periodic.
+PERIODIC_SPREAD = 0.05
+TARGET_CD = (1.33, 1.37)
+TARGET_ST = (0.164, 0.006)
+
+
+def crossings(t, values):
+    """Times where `values` crosses upward through its mean (linear interpolation)."""
+    c = values - values.mean()
+    up = np.flatnonzero((c[:-1] < 0) & (c[1:] >= 0))
+    return t[up] - c[up] * (t[up + 1] - t[up]) / (c[up + 1] - c[up])
+
+
+def shedding(run: Path, periods: int = 4) -> dict:
+    info = json.loads((run / "run.json").read_text())["scene"]
+    last = io.read_csv(run / "diagnostics.csv")[-1]
+    speed = float(np.hypot(*info["flow"]["freestream"]))
+    diameter = 2.0 * info["bodies"][0]["radius"]
+    rows = [r for r in io.read_csv(run / "forces.csv")[1:] if r["body"] == "0"]
+    t = np.array([float(r["t"]) for r in rows])
+    cd = np.array([float(r["cd"]) for r in rows])
+    cl = np.array([float(r["cl"]) for r in rows])
+    wall = np.array([float(r["cd_pressure"]) + float(r["cd_friction"]) for r in rows])
+    out = {"Re": speed * diameter / info["flow"]["viscosity"],
+           "spacing": info["discretization"]["spacing"], "dt": info["time"]["dt"],
+           "wake_length": info["flow"].get("wake_length", 0.0), "t_end": float(t[-1]),
+           "blobs": int(last["n_blobs"]), "wall_s": float(last["wall_seconds"])}
+    half = t >= 0.5 * t[-1]
+    ups = crossings(t[half], cl[half])
+    if ups.size < periods + 1:
+        out["periodic"] = False
+        out["why"] = f"{max(ups.size - 1, 0)} whole lift periods in the run's second half"
+        return out
+    edges = ups[-(periods + 1):]
+    swings = np.array([np.ptp(cl[(t >= a) & (t < b)]) for a, b in zip(edges[:-1], edges[1:])])
+    window = (t >= edges[0]) & (t < edges[-1])
+    period = (edges[-1] - edges[0]) / periods
+    spread = float(np.ptp(swings) / swings.mean())
+    out.update({
+        "window": [float(edges[0]), float(edges[-1])], "periods": periods,
+        "periodic": spread <= PERIODIC_SPREAD, "swing_spread": spread,
+        "strouhal": float(diameter / (period * speed)),
+        "cd_mean": float(cd[window].mean()), "cd_wall_mean": float(wall[window].mean()),
+        "cd_swing": float(np.ptp(cd[window])), "cl_swing": float(swings.mean()),
+        "cl_mean": float(cl[window].mean()),
+    })
+    return out
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("run", type=Path)
+    parser.add_argument("--periods", type=int, default=4)
+    args = parser.parse_args(argv)
+    out = shedding(args.run, args.periods)
+    for k, v in out.items():
+        print(f"{k}: {v:.6g}" if isinstance(v, float) else f"{k}: {v}")
+    if "strouhal" in out:
+        lo, hi = TARGET_CD
+        st, tol = TARGET_ST
+        print(f"mean C_D {out['cd_mean']:.4f} (wall {out['cd_wall_mean']:.4f}) against "
+              f"{lo}-{hi}: {'reached' if lo <= out['cd_mean'] <= hi else 'NOT reached'}")
+        print(f"St {out['strouhal']:.4f} against {st} +- {tol}: "
+              f"{'reached' if abs(out['strouhal'] - st) <= tol else 'NOT reached'}")
+
+
+if __name__ == "__main__":
+    main()
