@@ -46,6 +46,7 @@ SECTIONS = [
     ("core_spreading_convergence", "Core spreading and pse4 orders"),
     ("vrm_checks", "The vorticity redistribution method (`diffusion.scheme = \"vrm\"`)"),
     ("vrm_overlap", "VRM without remeshing: the receiving noise and the blob overlap"),
+    ("vrm_nnls", "VRM: the numba NNLS against scipy"),
     ("stability_map", "Stability map"),
     ("paper1d_tables", "The paper's 1D studies (`vortexblob paper1d --out DIR`)"),
     ("fields_cost", "Fields and films"),
