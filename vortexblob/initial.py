@@ -7,7 +7,8 @@ Gaussian elements (lamb_oseen, gaussian) are laid on the lattice x = h (i, j); a
 Lattice sizing: the lattice covers every place where an element's vorticity exceeds
 `threshold` times the largest initial vorticity at `time.start` *or* at `time.end`,
 the latter estimated by the element's diffused (Lamb-Oseen) profile, so that blobs
-exist wherever the vorticity will have diffused to; no blob is made elsewhere.
+exist wherever the vorticity will have diffused to; no blob is made elsewhere. With
+bodies (remeshed every step) the lattice covers `time.start` alone.
 
 Initialisation: a Gaussian blob spreads its circulation with variance sigma^2 per
 axis, which ages a Gaussian field of core r_c^2 to r_c^2 + 2 sigma^2. With
@@ -102,11 +103,10 @@ class GaussianElement(Element):
         return sum(np.abs(gaussian_vorticity(points, g, c, core2)) for g, c in self.parts())
 
     def extent(self, scene, level: float) -> float:
-        """Radius about `center` beyond which the envelope stays below `level` at start and
-        end (with bodies at the start alone: their scenes remesh every step, and the
-        lattice grows with the field)."""
+        """Radius about `center` beyond which the envelope stays below `level` at the
+        coverage times."""
         radius = 0.0
-        for t in (scene.time.start,) if scene.bodies else (scene.time.start, scene.time.end):
+        for t in coverage_times(scene):
             core2 = self.core2_at(scene, t)
             ratio = self.peak(scene, t) / level
             if ratio > 1.0:
@@ -277,7 +277,7 @@ class EllipticPatch(Element):
         return np.abs(self.field(points, self.edge_at(scene, t)))
 
     def extent(self, scene, level):
-        edge = max(self.edge_at(scene, t) for t in (scene.time.start, scene.time.end))
+        edge = max(self.edge_at(scene, t) for t in coverage_times(scene))
         return max(self.semi_axes) + edge * (1.0 + 0.5 * math.log(max(self.peak(scene, 0) / level,
                                                                       1.0)))
 
@@ -317,6 +317,14 @@ def _lattice_elements(scene):
     if not any(v.on_lattice() for v in scene.vortices) and scene.viscosity == 0:
         return []
     return [v for v in scene.vortices if v.on_lattice() or scene.viscosity > 0]
+
+
+def coverage_times(scene) -> tuple:
+    """The times whose vorticity the initial lattice covers: time.start and time.end;
+    with bodies time.start alone (their scenes remesh every step, and the lattice grows
+    with the field)."""
+    t = scene.time
+    return (t.start,) if scene.bodies else (t.start, t.end)
 
 
 def _lattice_level(scene) -> float:
@@ -366,7 +374,7 @@ def lattice(scene) -> np.ndarray:
     points = np.column_stack((ii.ravel() * h, jj.ravel() * h))
     keep = np.zeros(points.shape[0], bool)
     for v in elements:
-        for t in (scene.time.start, scene.time.end):
+        for t in coverage_times(scene):
             keep |= v.envelope(points, scene, t) >= level
     return points[keep]
 

@@ -168,6 +168,18 @@ def test_bad_bodies_are_refused_naming_the_key(changes, table, key):
     assert (err.value.table, err.value.key) == (table, key)
 
 
+def test_with_bodies_a_vortex_covers_its_start_alone():
+    """A scene with bodies remeshes every step, so an initial vortex's lattice covers
+    where it is at the start, not where it would diffuse to by time.end."""
+    from vortexblob import initial
+
+    vortex = [{"type": "gaussian", "circulation": 1.0, "core_radius": 0.25,
+               "center": [3.0, 0.5]}]
+    counts = [len(initial.make_blobs(sc.from_dict(with_(vortices=vortex, time__end=end))))
+              for end in (0.1, 100.0)]
+    assert counts[0] == counts[1] > 0
+
+
 def test_a_wake_cut_needs_bodies():
     with pytest.raises(sc.SceneError) as err:
         sc.from_dict({"name": "v", "flow": {"viscosity": 0.01, "wake_length": 3.0},
