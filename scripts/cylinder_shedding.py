@@ -4,8 +4,8 @@ output step).
 
     python scripts/cylinder_shedding.py RUN_DIR [--periods N]
 
-The lift's mean crossings give the periods; the last N whole periods (4 by default) are
-the window. The window is called periodic when the lift's peak-to-peak swing of each of
+The lift's mean crossings after the run's midpoint (or --start T) give the periods; the
+last N whole periods (4 by default) are the window. The window is called periodic when the lift's peak-to-peak swing of each of
 its periods is within PERIODIC_SPREAD of their mean. Printed: the Reynolds number, the
 blobs and wall time, the window, the Strouhal number f D / U, the mean drag over the window
 from the impulse (cd) and from the wall's pressure and shear, the drag and lift swings,
@@ -36,7 +36,9 @@ def crossings(t, values):
     return t[up] - c[up] * (t[up + 1] - t[up]) / (c[up + 1] - c[up])
 
 
-def shedding(run: Path, periods: int = 4) -> dict:
+def shedding(run: Path, periods: int = 4, start: float | None = None) -> dict:
+    """The shedding of a run from the lift's periods after `start` (default: the second
+    half of the run)."""
     info = json.loads((run / "run.json").read_text())["scene"]
     last = io.read_csv(run / "diagnostics.csv")[-1]
     speed = float(np.hypot(*info["flow"]["freestream"]))
@@ -50,11 +52,12 @@ def shedding(run: Path, periods: int = 4) -> dict:
            "spacing": info["discretization"]["spacing"], "dt": info["time"]["dt"],
            "wake_length": info["flow"].get("wake_length", 0.0), "t_end": float(t[-1]),
            "blobs": int(last["n_blobs"]), "wall_s": float(last["wall_seconds"])}
-    half = t >= 0.5 * t[-1]
-    ups = crossings(t[half], cl[half])
+    first = t[0] + 0.5 * (t[-1] - t[0]) if start is None else start
+    late = t >= first
+    ups = crossings(t[late], cl[late])
     if ups.size < periods + 1:
         out["periodic"] = False
-        out["why"] = f"{max(ups.size - 1, 0)} whole lift periods in the run's second half"
+        out["why"] = f"{max(ups.size - 1, 0)} whole lift periods after T = {first:g}"
         return out
     edges = ups[-(periods + 1):]
     swings = np.array([np.ptp(cl[(t >= a) & (t < b)]) for a, b in zip(edges[:-1], edges[1:])])
@@ -76,8 +79,10 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("run", type=Path)
     parser.add_argument("--periods", type=int, default=4)
+    parser.add_argument("--start", type=float, default=None,
+                        help="the earliest time of the window (default: the run's midpoint)")
     args = parser.parse_args(argv)
-    out = shedding(args.run, args.periods)
+    out = shedding(args.run, args.periods, args.start)
     for k, v in out.items():
         print(f"{k}: {v:.6g}" if isinstance(v, float) else f"{k}: {v}")
     if "strouhal" in out:
