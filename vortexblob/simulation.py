@@ -70,6 +70,7 @@ class Simulation:
             else None
         self.step_count, self.time, self.n_steps = 0, scene.time.start, scene.time.steps
         self.timers = Timers()
+        self.cut = None  # the far-wake cut of a scene with bodies and flow.wake_length
         self.walls = self._walls(scene)
         self.plan = guards.preflight(scene, self.scheme, self.integrator, self.blobs,
                                      self.vorticity)
@@ -191,8 +192,7 @@ class Simulation:
         self.step_count += 1
         self.time = t1
         self.watch.check(b, self.reference, self.step_count, self.time,
-                         removed=0.0 if self.walls is None or self.cut is None
-                         else self.cut.circulation)
+                         removed=self.cut.circulation if self.cut else 0.0)
         every = self.scene.remesh.every
         if self.walls is not None:
             with self.timers("remesh"):
@@ -293,8 +293,7 @@ class Simulation:
             "initialization": {"asked": s.discretization.initialization,
                                "vortices": [v.initialization(s) for v in s.vortices]},
             "timers": dict(self.timers),
-            **({} if self.walls is None or self.cut is None else
-               {"wake_cut": self.cut.report()}),
+            **({} if self.cut is None else {"wake_cut": self.cut.report()}),
             **({} if self.walls is None else {"forces": bodies.force_summary(
                 self.forces, float(np.hypot(*self.walls.freestream)),
                 self.walls.reference_length,
