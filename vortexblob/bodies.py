@@ -601,51 +601,112 @@ class Walls:
                            np.concatenate((circulation, shed)), self.spacing)
 
 
+#: The far wake's lattice spacing in blob spacings (`flow.far_wake = "kept"`).
+FAR_WAKE_SPACINGS = 8
+
+
 class WakeCut:
     """The far-wake cut (`flow.wake_length`): blobs farther downstream than `length` past
     the bodies' rearmost point (along the free stream) leave the run at the end of a step.
     Their circulation and impulse are kept, the impulse as if the removed blobs went on
     with the free stream (far from the bodies they move with it), so the impulse force
     has no jump when blobs leave: the removed blobs add -d/dt of sum Omega (y, -x) with
-    x moving at U, (0, U_x sum Omega) for a stream along x, and nothing to the drag."""
+    x moving at U, (0, U_x sum Omega) for a stream along x, and nothing to the drag.
 
-    def __init__(self, walls, length):
+    With a far wake (`cell` > 0) the removed circulation is gathered, by area weighting
+    (which keeps its sum and its first moments, the impulse), onto a lattice of spacing
+    `cell` that moves with the free stream: x = cell (i, j) + U t. Its nodes are blobs of
+    core `core` that neither move with the flow nor diffuse, and their velocity
+    (`velocity`) still acts on the blobs and the walls: without it the wake's vortices
+    would vanish one by one at the cut, each leaving the body a velocity
+    Gamma / (2 pi length) that swings with the shedding."""
+
+    def __init__(self, walls, length, cell=0.0, core=0.0, tolerance=1e-8):
         u = np.asarray(walls.freestream, float)
-        self.velocity = u
+        self.velocity_u = u
         self.direction = u / np.hypot(*u)
         rear = max(float((b.nodes @ self.direction).max()) for b in walls.bodies)
         self.limit = rear + float(length)
+        self.cell, self.core, self.tolerance = float(cell), float(core), float(tolerance)
         self.removed = 0
         self.circulation = 0.0
         self.absolute = 0.0
         self.impulse = np.zeros(2)
+        self.keys = np.zeros((0, 2), np.int64)
+        self.far = np.zeros(0)
 
-    def apply(self, positions, circulation, dt):
+    def apply(self, positions, circulation, dt, t):
         """(positions, circulation) of the blobs that stay, after the removed ones of the
-        earlier steps moved on by dt with the free stream."""
-        self.impulse += self.circulation * dt * np.array([self.velocity[1], -self.velocity[0]])
+        earlier steps moved on by dt with the free stream; the ones removed now join the
+        far wake as it stands at time t."""
+        u = self.velocity_u
+        self.impulse += self.circulation * dt * np.array([u[1], -u[0]])
         far = positions @ self.direction > self.limit
         if far.any():
             self.impulse += impulse(positions[far], circulation[far])
             self.circulation += float(circulation[far].sum())
             self.absolute += float(np.abs(circulation[far]).sum())
             self.removed += int(far.sum())
+            if self.cell > 0:
+                self._gather(positions[far] - u * t, circulation[far])
             positions, circulation = positions[~far], circulation[~far]
         return positions, circulation
+
+    def _gather(self, frame_positions, circulation):
+        """Area weighting of blobs (positions in the frame moving with U) onto the far
+        wake's lattice, summed with the circulation already there."""
+        scaled = frame_positions / self.cell
+        base = np.floor(scaled).astype(np.int64)
+        fx, fy = (scaled - base).T
+        keys = [self.keys]
+        values = [self.far]
+        for di, dj, w in ((0, 0, (1 - fx) * (1 - fy)), (1, 0, fx * (1 - fy)),
+                          (0, 1, (1 - fx) * fy), (1, 1, fx * fy)):
+            keys.append(base + np.array([di, dj]))
+            values.append(circulation * w)
+        unique, inverse = np.unique(np.vstack(keys), axis=0, return_inverse=True)
+        self.far = np.bincount(inverse.ravel(), weights=np.concatenate(values),
+                               minlength=len(unique))
+        self.keys = unique
+
+    def far_positions(self, t) -> np.ndarray:
+        """(F, 2) positions of the far wake's nodes at time t."""
+        return self.keys * self.cell + self.velocity_u * t
+
+    def velocity(self, targets, t) -> np.ndarray:
+        """(M, 2) velocity of the far wake at `targets` at time t (zeros without one)."""
+        from . import biot_savart
+
+        targets = np.asarray(targets, float)
+        if len(self.far) == 0:
+            return np.zeros_like(targets)
+        return biot_savart.velocity(self.far_positions(t), self.far, self.core, targets,
+                                    tolerance=self.tolerance)
 
     def state(self) -> dict:
         return {"removed": self.removed, "circulation": self.circulation,
                 "absolute": self.absolute, "impulse": [float(c) for c in self.impulse]}
 
-    def restore(self, state: dict):
+    def arrays(self) -> dict:
+        """The far wake for a checkpoint."""
+        return {"far_wake_keys": self.keys, "far_wake_circulation": self.far}
+
+    def restore(self, state: dict, arrays=None):
         self.removed = int(state["removed"])
         self.circulation = float(state["circulation"])
         self.absolute = float(state["absolute"])
         self.impulse = np.asarray(state["impulse"], float)
+        if arrays is not None and "far_wake_keys" in arrays:
+            self.keys = np.asarray(arrays["far_wake_keys"], np.int64).reshape(-1, 2).copy()
+            self.far = np.asarray(arrays["far_wake_circulation"], float).copy()
 
     def report(self) -> dict:
         """What summary.json says of the cut."""
-        return {"x_limit_along_stream": self.limit, **self.state()}
+        return {"x_limit_along_stream": self.limit, **self.state(),
+                "far_wake": {"kept": self.cell > 0, "cell": self.cell, "core": self.core,
+                             "nodes": int(len(self.far)),
+                             "circulation": float(self.far.sum()),
+                             "absolute": float(np.abs(self.far).sum())}}
 
 
 def surface_forces(panels, gamma, dt, wall_vorticity, viscosity):

@@ -43,6 +43,10 @@ class Flow:
     #: with bodies: blobs farther than this downstream of the bodies' rearmost point
     #: (along the free stream) leave the run (bodies.WakeCut); 0 keeps every blob
     wake_length: float = key(0.0, non_negative)
+    #: with wake_length: "kept", the removed blobs' circulation goes on as a coarse far
+    #: wake moving with the free stream whose velocity still acts on the flow; "dropped",
+    #: it leaves the flow (only its impulse is kept)
+    far_wake: str = key("kept", one_of("kept", "dropped"))
 
     @property
     def has_freestream(self) -> bool:

@@ -96,8 +96,10 @@ class Simulation:
         #: the rows of forces.csv (recorder.FORCE_COLUMNS)
         self.forces = []
         self.last_impulse = bodies.impulse(self.blobs.positions, self.blobs.circulation)
-        self.cut = bodies.WakeCut(walls, scene.flow.wake_length) \
-            if scene.flow.wake_length > 0 else None
+        if scene.flow.wake_length > 0:
+            cell = bodies.FAR_WAKE_SPACINGS * d.spacing if scene.flow.far_wake == "kept" else 0.0
+            self.cut = bodies.WakeCut(walls, scene.flow.wake_length, cell, d.overlap * cell,
+                                      scene.velocity.tolerance)
         return walls
 
     def _wall_vorticity(self):
@@ -117,15 +119,16 @@ class Simulation:
 
     # ---- fields ---------------------------------------------------------------
 
-    def velocity(self, points=None, blobs=None):
+    def velocity(self, points=None, blobs=None, t=None):
         """(M, 2) velocity at `points` (None: at the blobs), free stream included, and
-        with bodies the velocity of their no-slip sheet (Eq. 38's surface term)."""
+        with bodies the velocity of their no-slip sheet (Eq. 38's surface term) and of the
+        far wake at time t (None: now)."""
         b = self.blobs if blobs is None else blobs
         if self.walls is None:
             u = self._blob_velocity(b, points)
             return u if self.freestream is None else u + self.freestream
         targets = b.positions if points is None else np.asarray(points, float)
-        with_wall = self._blob_velocity(b, np.vstack((targets, self.walls.quarter_points)))
+        with_wall = self._blob_velocity(b, np.vstack((targets, self.walls.quarter_points)), t)
         gamma = self.walls.sheet(with_wall[len(targets):])
         return with_wall[:len(targets)] + self.walls.sheet_velocity(gamma, targets) + \
             self.walls.freestream
@@ -134,14 +137,21 @@ class Simulation:
         """gamma per panel: the bodies' sheet that cancels the slip of the blobs now."""
         return self.walls.sheet(self._blob_velocity(self.blobs, self.walls.quarter_points))
 
-    def _blob_velocity(self, b, points=None):
+    def _blob_velocity(self, b, points=None, t=None):
+        """The blobs' velocity at `points` (None: at the blobs), with that of the far wake
+        at time t (None: now) where the run keeps one."""
         if len(b) == 0:
-            return np.zeros((0 if points is None else len(points), 2))
-        v = self.scene.velocity
-        return biot_savart.velocity(b.positions, b.circulation, b.core_radius, points,
-                                    method=v.method, tolerance=v.tolerance,
-                                    precision=v.precision,
-                                    spacing=self.scene.discretization.spacing)
+            u = np.zeros((0 if points is None else len(points), 2))
+        else:
+            v = self.scene.velocity
+            u = biot_savart.velocity(b.positions, b.circulation, b.core_radius, points,
+                                     method=v.method, tolerance=v.tolerance,
+                                     precision=v.precision,
+                                     spacing=self.scene.discretization.spacing)
+        if self.cut is not None and len(self.cut.far):
+            u = u + self.cut.velocity(b.positions if points is None else points,
+                                      self.time if t is None else t)
+        return u
 
     def vorticity(self, points):
         """(M,) blob vorticity sum_j w(x - x_j) Omega_j (Eq. 44) at (M, 2) points."""
@@ -158,7 +168,8 @@ class Simulation:
         positions, circulation, core2 = state
         core_radius = np.sqrt(core2)
         with self.timers("velocity"):
-            u = self.velocity(blobs=Blobs(positions, circulation, core_radius, self.blobs.area))
+            u = self.velocity(blobs=Blobs(positions, circulation, core_radius, self.blobs.area),
+                              t=t)
         with self.timers("diffusion"):
             dcirc, dcore = self.scheme.rates(positions, circulation, core_radius,
                                              self.blobs.area)
@@ -213,7 +224,7 @@ class Simulation:
         positions, circulation = w.emit(self.blobs.positions, self.blobs.circulation, gamma)
         impulse = np.zeros(2)
         if self.cut is not None:
-            positions, circulation = self.cut.apply(positions, circulation, dt)
+            positions, circulation = self.cut.apply(positions, circulation, dt, self.time)
             impulse = self.cut.impulse.copy()
         self.blobs = self._lattice_blobs(positions, circulation)
         impulse += bodies.impulse(positions, circulation)
@@ -316,7 +327,8 @@ class Simulation:
                 **({} if self.walls is None else
                    {"forces": np.str_(json.dumps(self.forces)),
                     "last_impulse": self.last_impulse,
-                    "wake_cut": np.str_(json.dumps(self.cut.state() if self.cut else None))})}
+                    "wake_cut": np.str_(json.dumps(self.cut.state() if self.cut else None)),
+                    **({} if self.cut is None else self.cut.arrays())})}
 
     def restore(self, state: dict):
         import json
@@ -333,7 +345,7 @@ class Simulation:
             self.forces = json.loads(str(state["forces"]))
             self.last_impulse = state["last_impulse"].copy()
             if self.cut is not None:
-                self.cut.restore(json.loads(str(state["wake_cut"])))
+                self.cut.restore(json.loads(str(state["wake_cut"])), state)
 
     # ---- the run --------------------------------------------------------------
 

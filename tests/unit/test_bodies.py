@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from vortexblob import bodies, scene as sc
+from vortexblob import biot_savart, bodies, scene as sc
 
 UNIFORM = np.array([1.0, 0.0])
 
@@ -188,26 +188,42 @@ def test_a_wake_cut_needs_bodies():
     assert (err.value.table, err.value.key) == ("flow", "wake_length")
 
 
-def test_wake_cut_keeps_the_impulse_of_blobs_that_move_on_with_the_stream():
+@pytest.mark.parametrize("cell", [0.0, 0.4])
+def test_wake_cut_keeps_the_impulse_of_blobs_that_move_on_with_the_stream(cell):
     """Blobs carried by the free stream alone: the impulse the cut keeps plus that of the
-    blobs left is the impulse of all of them, at every step (exact bookkeeping)."""
+    blobs left is the impulse of all of them, at every step (exact bookkeeping). The far
+    wake's lattice holds the removed circulation and impulse exactly (area weighting keeps
+    the first moments), and its velocity far from it is that of the removed blobs."""
     u = np.array([0.8, 0.3])
     walls = bodies.Walls([bodies.circle(spacing=0.1)], 0.1, 0.01, 0.05, u)
-    cut = bodies.WakeCut(walls, 2.0)
+    cut = bodies.WakeCut(walls, 2.0, cell, cell)
     rng = np.random.default_rng(5)
     every = rng.uniform(-1.0, 4.0, (500, 2))
     omega = rng.normal(size=500)
     kept, kept_omega = every, omega
-    dt = 0.05
+    dt, t = 0.05, 0.0
     for _ in range(80):
+        t += dt
         every = every + u * dt
-        kept, kept_omega = cut.apply(kept + u * dt, kept_omega, dt)
+        kept, kept_omega = cut.apply(kept + u * dt, kept_omega, dt, t)
         assert (kept @ cut.direction <= cut.limit).all()
         total = cut.impulse + bodies.impulse(kept, kept_omega)
         assert np.allclose(total, bodies.impulse(every, omega), rtol=0, atol=1e-11)
+        if cell:
+            far = bodies.impulse(cut.far_positions(t), cut.far)
+            assert np.allclose(far, cut.impulse, rtol=0, atol=1e-10)
     assert cut.removed > 250
     assert cut.circulation + kept_omega.sum() == pytest.approx(omega.sum(), abs=1e-11)
     assert cut.limit == pytest.approx(1.0 + 2.0, abs=2e-3)  # the circle's rear point along u
+    removed = every @ cut.direction > cut.limit
+    targets = np.array([[-6.0, 0.0], [-4.0, -5.0], [0.0, 7.0]])
+    exact = biot_savart.velocity(every[removed], omega[removed], 0.1, targets, method="direct")
+    if cell:
+        assert cut.far.sum() == pytest.approx(cut.circulation, abs=1e-11)
+        far = cut.velocity(targets, t)
+        assert np.abs(far - exact).max() < 0.01 * np.abs(exact).max()
+    else:
+        assert len(cut.far) == 0 and not cut.velocity(targets, t).any()
 
 
 def test_a_scene_with_bodies_needs_no_vortices_and_round_trips():
