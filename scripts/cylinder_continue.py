@@ -6,7 +6,8 @@ start a new run at the checkpoint's time.
 
 The new run's case is RUN_DIR's (run.json) with time.start = the checkpoint's time and the
 --set values; it writes OUT_DIR like `vortexblob run`. A wake cut's removed circulation and
-impulse carry over. Its first steps carry the change
+impulse carry over, and its far wake (onto the new lattice of 8 spacings where the spacing
+changes). Its first steps carry the change
 of settings: read its forces after a transient (a shedding period or two).
 """
 
@@ -32,7 +33,7 @@ def continued(run: Path, overrides: dict):
     sim = Simulation(scene, Blobs.on_lattice(positions, circulation, d.core_radius, d.spacing))
     cut = json.loads(str(state.get("wake_cut", "null")))
     if cut and sim.cut is not None:  # the removed blobs' circulation and impulse go on
-        sim.cut.restore(cut)
+        sim.cut.restore(cut, state)
         sim.last_impulse = sim.last_impulse + sim.cut.impulse
         sim.reference.invariants["circulation"] += sim.cut.circulation
     return sim

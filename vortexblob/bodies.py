@@ -608,10 +608,11 @@ FAR_WAKE_SPACINGS = 8
 class WakeCut:
     """The far-wake cut (`flow.wake_length`): blobs farther downstream than `length` past
     the bodies' rearmost point (along the free stream) leave the run at the end of a step.
-    Their circulation and impulse are kept, the impulse as if the removed blobs went on
-    with the free stream (far from the bodies they move with it), so the impulse force
-    has no jump when blobs leave: the removed blobs add -d/dt of sum Omega (y, -x) with
-    x moving at U, (0, U_x sum Omega) for a stream along x, and nothing to the drag.
+    Their circulation and impulse are kept, so the impulse force has no jump when blobs
+    leave. Without a far wake the impulse goes on as if the removed blobs moved with the
+    free stream (far from the bodies they move with it): they add -d/dt of
+    sum Omega (y, -x) with x moving at U, (0, U_x sum Omega) for a stream along x, and
+    nothing to the drag; with one, as `apply` says.
 
     With a far wake (`cell` > 0) the removed circulation is gathered, by area weighting
     (which keeps its sum and its first moments, the impulse), onto a lattice of spacing
@@ -637,10 +638,21 @@ class WakeCut:
 
     def apply(self, positions, circulation, dt, t):
         """(positions, circulation) of the blobs that stay, after the removed ones of the
-        earlier steps moved on by dt with the free stream; the ones removed now join the
-        far wake as it stands at time t."""
+        earlier steps moved on by dt; the ones removed now join the far wake as it stands
+        at time t. The far wake's impulse moves on with the velocity at its nodes of the
+        free stream and the blobs, as it would if the nodes moved with the flow: the force
+        on the bodies is then minus the rate of change of the impulse, although the nodes
+        move with the free stream alone (a node moving at U through fluid moving at u
+        takes the force Gamma z x (U - u), which the impulse of nodes moving at U would
+        count as the bodies'). The blobs' velocity at the nodes is taken with the nodes'
+        core, the kernel the nodes act on the blobs with, so that the pair terms of
+        sum Gamma u over blobs and nodes cancel; the nodes' own velocity adds nothing."""
         u = self.velocity_u
-        self.impulse += self.circulation * dt * np.array([u[1], -u[0]])
+        if len(self.far):
+            w = self._flow_at_nodes(positions, circulation, t)
+            self.impulse += dt * np.array([self.far @ w[:, 1], -(self.far @ w[:, 0])])
+        else:
+            self.impulse += self.circulation * dt * np.array([u[1], -u[0]])
         far = positions @ self.direction > self.limit
         if far.any():
             self.impulse += impulse(positions[far], circulation[far])
@@ -669,6 +681,17 @@ class WakeCut:
                                minlength=len(unique))
         self.keys = unique
 
+    def _flow_at_nodes(self, positions, circulation, t):
+        """(F, 2) velocity of the free stream and the blobs at the far wake's nodes, the
+        blobs taken with the nodes' core."""
+        from . import biot_savart
+
+        nodes = self.far_positions(t)
+        if len(positions) == 0:
+            return np.broadcast_to(self.velocity_u, nodes.shape)
+        return self.velocity_u + biot_savart.velocity(positions, circulation, self.core, nodes,
+                                                      tolerance=self.tolerance)
+
     def far_positions(self, t) -> np.ndarray:
         """(F, 2) positions of the far wake's nodes at time t."""
         return self.keys * self.cell + self.velocity_u * t
@@ -685,7 +708,8 @@ class WakeCut:
 
     def state(self) -> dict:
         return {"removed": self.removed, "circulation": self.circulation,
-                "absolute": self.absolute, "impulse": [float(c) for c in self.impulse]}
+                "absolute": self.absolute, "impulse": [float(c) for c in self.impulse],
+                "far_wake_cell": self.cell}
 
     def arrays(self) -> dict:
         """The far wake for a checkpoint."""
@@ -696,9 +720,16 @@ class WakeCut:
         self.circulation = float(state["circulation"])
         self.absolute = float(state["absolute"])
         self.impulse = np.asarray(state["impulse"], float)
-        if arrays is not None and "far_wake_keys" in arrays:
-            self.keys = np.asarray(arrays["far_wake_keys"], np.int64).reshape(-1, 2).copy()
-            self.far = np.asarray(arrays["far_wake_circulation"], float).copy()
+        self.keys, self.far = np.zeros((0, 2), np.int64), np.zeros(0)
+        if arrays is None or "far_wake_keys" not in arrays or self.cell == 0:
+            return
+        keys = np.asarray(arrays["far_wake_keys"], np.int64).reshape(-1, 2)
+        far = np.asarray(arrays["far_wake_circulation"], float)
+        cell = float(state.get("far_wake_cell", self.cell))
+        if cell == self.cell:
+            self.keys, self.far = keys.copy(), far.copy()
+        elif len(far):  # a continuation at another spacing: onto this run's lattice
+            self._gather(keys * cell, far)
 
     def report(self) -> dict:
         """What summary.json says of the cut."""

@@ -193,7 +193,9 @@ def test_wake_cut_keeps_the_impulse_of_blobs_that_move_on_with_the_stream(cell):
     """Blobs carried by the free stream alone: the impulse the cut keeps plus that of the
     blobs left is the impulse of all of them, at every step (exact bookkeeping). The far
     wake's lattice holds the removed circulation and impulse exactly (area weighting keeps
-    the first moments), and its velocity far from it is that of the removed blobs."""
+    the first moments), the impulse the cut reports moves on with the blobs' velocity at
+    the nodes besides the free stream, and the lattice's velocity far from it is that of
+    the removed blobs."""
     u = np.array([0.8, 0.3])
     walls = bodies.Walls([bodies.circle(spacing=0.1)], 0.1, 0.01, 0.05, u)
     cut = bodies.WakeCut(walls, 2.0, cell, cell)
@@ -201,18 +203,24 @@ def test_wake_cut_keeps_the_impulse_of_blobs_that_move_on_with_the_stream(cell):
     every = rng.uniform(-1.0, 4.0, (500, 2))
     omega = rng.normal(size=500)
     kept, kept_omega = every, omega
-    dt, t = 0.05, 0.0
+    dt, t, induced = 0.05, 0.0, np.zeros(2)
     for _ in range(80):
         t += dt
         every = every + u * dt
-        kept, kept_omega = cut.apply(kept + u * dt, kept_omega, dt, t)
+        kept = kept + u * dt
+        if len(cut.far) and len(kept):  # what the blobs left add to the far wake's impulse
+            w = biot_savart.velocity(kept, kept_omega, cell, cut.far_positions(t),
+                                     method="direct")
+            induced += dt * np.array([cut.far @ w[:, 1], -(cut.far @ w[:, 0])])
+        kept, kept_omega = cut.apply(kept, kept_omega, dt, t)
         assert (kept @ cut.direction <= cut.limit).all()
-        total = cut.impulse + bodies.impulse(kept, kept_omega)
+        total = cut.impulse - induced + bodies.impulse(kept, kept_omega)
         assert np.allclose(total, bodies.impulse(every, omega), rtol=0, atol=1e-11)
         if cell:
             far = bodies.impulse(cut.far_positions(t), cut.far)
-            assert np.allclose(far, cut.impulse, rtol=0, atol=1e-10)
+            assert np.allclose(far + induced, cut.impulse, rtol=0, atol=1e-10)
     assert cut.removed > 250
+    assert (np.abs(induced).max() > 0.01) == (cell > 0)
     assert cut.circulation + kept_omega.sum() == pytest.approx(omega.sum(), abs=1e-11)
     assert cut.limit == pytest.approx(1.0 + 2.0, abs=2e-3)  # the circle's rear point along u
     removed = every @ cut.direction > cut.limit
@@ -221,7 +229,7 @@ def test_wake_cut_keeps_the_impulse_of_blobs_that_move_on_with_the_stream(cell):
     if cell:
         assert cut.far.sum() == pytest.approx(cut.circulation, abs=1e-11)
         far = cut.velocity(targets, t)
-        assert np.abs(far - exact).max() < 0.01 * np.abs(exact).max()
+        assert np.abs(far - exact).max() < 0.003 * np.abs(exact).max()  # measured 0.00096
     else:
         assert len(cut.far) == 0 and not cut.velocity(targets, t).any()
 

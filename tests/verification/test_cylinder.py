@@ -66,11 +66,12 @@ def test_case_overrides_keep_a_valid_scene():
 
 
 def test_wake_cut_keeps_circulation_and_the_impulse_force():
-    """Blobs 0.5 behind the cylinder leave (flow.wake_length): blobs plus removed keep zero
-    circulation, none stays past the cut, and the impulse drag, with the removed blobs'
-    impulse kept, still agrees with the wall's pressure and shear as without the cut
-    (a dropped impulse would jump by the removed sum Omega y at every step)."""
-    ratios = []
+    """Blobs 0.5 behind the cylinder leave (flow.wake_length) for the far wake: blobs plus
+    removed keep zero circulation, none stays past the cut, the wall's drag follows that of
+    the uncut run (the far wake acts on the flow as the blobs it replaced did) and the
+    impulse drag, with the far wake's impulse moving on with the flow at its nodes, agrees
+    with the wall's pressure and shear as without the cut."""
+    ratios, walls = [], []
     for cut in (0.0, 0.5):
         sim = Simulation(cylinder(100, 0.05, 2.0, dt=0.05, **{"flow.wake_length": cut}))
         for _ in range(sim.n_steps):
@@ -81,11 +82,15 @@ def test_wake_cut_keeps_circulation_and_the_impulse_force():
             if cut:
                 assert (b.positions[:, 0] <= sim.cut.limit).all()
         rows = sim.forces[2:]
-        ratios.append(np.array([r["cd"] / (r["cd_pressure"] + r["cd_friction"]) for r in rows]))
-    assert sim.cut.removed > 1000
+        walls.append(np.array([r["cd_pressure"] + r["cd_friction"] for r in rows]))
+        ratios.append(walls[-1] ** -1 * np.array([r["cd"] for r in rows]))
+    assert sim.cut.removed > 1000 and len(sim.cut.far) > 10
     # at this coarse spacing the two estimates differ by up to 9.4 % (step 2), 4.8 % at T = 2
     assert np.abs(ratios[0] - 1.0).max() < 0.1 and np.abs(ratios[1] - 1.0).max() < 0.1
     assert np.abs(ratios[1] - ratios[0]).max() < 0.02
+    # python scripts/wake_cut_check.py: the wall drag moves by 1.0 % with the far wake
+    # kept, by 28 % with it dropped
+    assert np.abs(walls[1] / walls[0] - 1.0).max() < 0.02
 
 
 @pytest.mark.parametrize("wake_length", [0.0, 0.3])
@@ -104,6 +109,8 @@ def test_restart_continues_the_forces_exactly(wake_length):
         resumed.advance()
     assert resumed.forces == whole.forces
     assert np.array_equal(resumed.blobs.circulation, whole.blobs.circulation)
+    if wake_length:
+        assert len(whole.cut.far) > 0 and np.array_equal(resumed.cut.far, whole.cut.far)
 
 
 def test_cli_writes_the_force_outputs(tmp_path):
