@@ -234,6 +234,25 @@ def test_wake_cut_keeps_the_impulse_of_blobs_that_move_on_with_the_stream(cell):
         assert len(cut.far) == 0 and not cut.velocity(targets, t).any()
 
 
+def test_far_wake_restored_onto_another_lattice_keeps_its_circulation_and_impulse():
+    """A continuation at another spacing gathers the far wake onto its own lattice: the sum
+    and the first moments (the impulse) stay to round-off; at the same spacing the nodes
+    come back as they were."""
+    walls = bodies.Walls([bodies.circle(spacing=0.1)], 0.1, 0.01, 0.05, (1.0, 0.0))
+    cut = bodies.WakeCut(walls, 1.0, 0.4, 0.4)
+    rng = np.random.default_rng(2)
+    cut.apply(rng.uniform(2.5, 6.0, (300, 2)), rng.normal(size=300), 0.05, 1.3)
+    assert len(cut.far) > 20
+    same = bodies.WakeCut(walls, 1.0, 0.4, 0.4)
+    same.restore(cut.state(), cut.arrays())
+    assert np.array_equal(same.keys, cut.keys) and np.array_equal(same.far, cut.far)
+    finer = bodies.WakeCut(walls, 1.0, 0.28, 0.28)
+    finer.restore(cut.state(), cut.arrays())
+    assert finer.far.sum() == pytest.approx(cut.far.sum(), abs=1e-12)
+    assert np.allclose(bodies.impulse(finer.far_positions(1.3), finer.far),
+                       bodies.impulse(cut.far_positions(1.3), cut.far), rtol=0, atol=1e-11)
+
+
 def test_a_scene_with_bodies_needs_no_vortices_and_round_trips():
     scene = sc.from_dict(BASE)
     assert scene.vortices == () and scene.bodies[0].radius == 1.0
