@@ -624,7 +624,7 @@ class WakeCut:
 
     def __init__(self, walls, length, cell=0.0, core=0.0, tolerance=1e-8):
         u = np.asarray(walls.freestream, float)
-        self.velocity_u = u
+        self.stream = u
         self.direction = u / np.hypot(*u)
         rear = max(float((b.nodes @ self.direction).max()) for b in walls.bodies)
         self.limit = rear + float(length)
@@ -647,7 +647,7 @@ class WakeCut:
         count as the bodies'). The blobs' velocity at the nodes is taken with the nodes'
         core, the kernel the nodes act on the blobs with, so that the pair terms of
         sum Gamma u over blobs and nodes cancel; the nodes' own velocity adds nothing."""
-        u = self.velocity_u
+        u = self.stream
         if len(self.far):
             w = self._flow_at_nodes(positions, circulation, t)
             self.impulse += dt * np.array([self.far @ w[:, 1], -(self.far @ w[:, 0])])
@@ -688,13 +688,13 @@ class WakeCut:
 
         nodes = self.far_positions(t)
         if len(positions) == 0:
-            return np.broadcast_to(self.velocity_u, nodes.shape)
-        return self.velocity_u + biot_savart.velocity(positions, circulation, self.core, nodes,
-                                                      tolerance=self.tolerance)
+            return np.broadcast_to(self.stream, nodes.shape)
+        return self.stream + biot_savart.velocity(positions, circulation, self.core, nodes,
+                                                  tolerance=self.tolerance)
 
     def far_positions(self, t) -> np.ndarray:
         """(F, 2) positions of the far wake's nodes at time t."""
-        return self.keys * self.cell + self.velocity_u * t
+        return self.keys * self.cell + self.stream * t
 
     def velocity(self, targets, t) -> np.ndarray:
         """(M, 2) velocity of the far wake at `targets` at time t (zeros without one)."""
