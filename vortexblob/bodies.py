@@ -676,10 +676,7 @@ class WakeCut:
                           (0, 1, (1 - fx) * fy), (1, 1, fx * fy)):
             keys.append(base + np.array([di, dj]))
             values.append(circulation * w)
-        unique, inverse = np.unique(np.vstack(keys), axis=0, return_inverse=True)
-        self.far = np.bincount(inverse.ravel(), weights=np.concatenate(values),
-                               minlength=len(unique))
-        self.keys = unique
+        self.keys, self.far = sum_by_key(np.vstack(keys), np.concatenate(values))
 
     def _flow_at_nodes(self, positions, circulation, t):
         """(F, 2) velocity of the free stream and the blobs at the far wake's nodes, the
@@ -766,10 +763,15 @@ def _per_body(owner, per_panel):
 
 def merge_nodes(positions, circulation, h):
     """Blobs on lattice nodes x = h (i, j) with those on one node summed."""
-    keys = np.rint(np.asarray(positions) / h).astype(np.int64)
-    unique, inverse = np.unique(keys, axis=0, return_inverse=True)
-    total = np.bincount(inverse.ravel(), weights=circulation, minlength=len(unique))
+    unique, total = sum_by_key(np.rint(np.asarray(positions) / h).astype(np.int64),
+                               circulation)
     return unique * h, total
+
+
+def sum_by_key(keys, values):
+    """(the distinct (N, 2) integer keys, the values of each summed)."""
+    unique, inverse = np.unique(keys, axis=0, return_inverse=True)
+    return unique, np.bincount(inverse.ravel(), weights=values, minlength=len(unique))
 
 
 def impulse(positions, circulation) -> np.ndarray:

@@ -83,7 +83,7 @@ def test_wake_cut_keeps_circulation_and_the_impulse_force():
                 assert (b.positions[:, 0] <= sim.cut.limit).all()
         rows = sim.forces[2:]
         walls.append(np.array([r["cd_pressure"] + r["cd_friction"] for r in rows]))
-        ratios.append(walls[-1] ** -1 * np.array([r["cd"] for r in rows]))
+        ratios.append(np.array([r["cd"] for r in rows]) / walls[-1])
     assert sim.cut.removed > 1000 and len(sim.cut.far) > 10
     # at this coarse spacing the two estimates differ by up to 9.4 % (step 2), 4.8 % at T = 2
     assert np.abs(ratios[0] - 1.0).max() < 0.1 and np.abs(ratios[1] - 1.0).max() < 0.1
