@@ -207,3 +207,82 @@ def kl95_drag(reynolds):
             data = np.loadtxt(path, delimiter=",", skiprows=4)
             return data[:, 0], data[:, 1]
     return None
+
+
+# ---- the impulsively rotated cylinder -----------------------------------------
+
+def talbot_inverse(transform, t, nodes=32):
+    """f(t) from its Laplace transform F(s) (a callable on complex arrays) by the fixed
+    Talbot contour of Abate & Valko (2004, Int. J. Numer. Meth. Eng. 60, 979-993):
+    s_k = r theta_k (cot theta_k + i), r = 2 M / (5 t), relative error near 10^(-0.6 M)
+    down to round-off for the smooth transforms here."""
+    t = np.atleast_1d(np.asarray(t, float))
+    m = int(nodes)
+    r = 2.0 * m / (5.0 * t)
+    theta = np.arange(1, m) * math.pi / m
+    cot = 1.0 / np.tan(theta)
+    s = r[:, None] * theta[None, :] * (cot + 1j)[None, :]
+    sigma = theta + (theta * cot - 1.0) * cot
+    f0 = 0.5 * np.exp(r * t) * transform(r + 0j).real
+    terms = (np.exp(t[:, None] * s) * transform(s) * (1.0 + 1j * sigma)[None, :]).real
+    return r / m * (f0 + terms.sum(axis=1))
+
+
+def rotating_cylinder_moment(t, radius, rate, nu):
+    """The moment (rho = 1, per unit span) on a circle of radius a set turning at rate W
+    at t = 0 in viscous fluid at rest: by the Laplace transform of the radial diffusion
+    of u_theta, u(r, s) = (W a / s) K1(q r) / K1(q a), q = sqrt(s / nu), the wall stress
+    nu (du/dr - u / r) gives M(s) = 2 pi a^2 nu (W / s) (-q a K0(q a) / K1(q a) - 2), which
+    tends to -4 pi nu a^2 W."""
+    from scipy.special import kve
+
+    a = float(radius)
+
+    def transform(s):
+        qa = np.sqrt(s / nu) * a
+        return 2.0 * math.pi * a * a * nu * (rate / s) * (-qa * kve(0, qa) / kve(1, qa) - 2.0)
+
+    return talbot_inverse(transform, t)
+
+
+def rotating_cylinder_velocity(r, t, radius, rate, nu):
+    """u_theta(r, t) of the same flow (`rotating_cylinder_moment`), r >= a."""
+    from scipy.special import kve
+
+    a = float(radius)
+    r = np.atleast_1d(np.asarray(r, float))
+    out = np.empty(r.shape)
+    for i, ri in enumerate(r.ravel()):
+        def transform(s, ri=ri):
+            q = np.sqrt(s / nu)
+            return (rate * a / s) * kve(1, q * ri) / kve(1, q * a) * np.exp(-q * (ri - a))
+        out.flat[i] = talbot_inverse(transform, t)[0]
+    return out
+
+
+# ---- the hovering wing ------------------------------------------------------------
+
+#: Wang, Birch & Dickinson's (2004) normalisation of Eldredge's curves: the peaks of their
+#: quasi-steady lift and drag coefficients.
+HOVER_LIFT_PEAK, HOVER_DRAG_PEAK = 1.2, 1.4
+
+
+def eldredge_hover(name):
+    """(t / T, value) of Eldredge's (2007) hovering ellipse at Re = 75, `name` "cl" (lift
+    over 0.5 U_max^2 c, divided by 1.2) or "cd" (drag over the same, divided by 1.4, its
+    sign that of a force opposing the stroke); digitised."""
+    from pathlib import Path
+
+    path = Path(__file__).with_name("data") / f"eldredge2007_hover_re75_{name}.csv"
+    data = np.loadtxt(path, delimiter=",", skiprows=5)
+    return data[:, 0], data[:, 1]
+
+
+def hover_coefficients(t, fx, fy, speed, length, period, stroke_velocity):
+    """(t / T, cl, cd) in Eldredge's normalisation from a run's forces: fy and fx over
+    0.5 U^2 c and the peaks 1.2 and 1.4, the drag's sign reversed where the stroke runs
+    along +x (`stroke_velocity` > 0), so that drag opposing the stroke is positive."""
+    dynamic = 0.5 * speed * speed * length
+    sign = -np.sign(np.asarray(stroke_velocity, float))
+    return (np.asarray(t) / period, np.asarray(fy) / dynamic / HOVER_LIFT_PEAK,
+            sign * np.asarray(fx) / dynamic / HOVER_DRAG_PEAK)

@@ -98,6 +98,10 @@ def relative_errors(approx, exact) -> dict:
     }
 
 
+#: Below this fraction of an invariant's scale a value is round-off.
+ROUND_OFF = 1e-12
+
+
 def full_invariant_report(initial: dict, final: dict, scales: dict, viscosity: float,
                           freestream, elapsed: float) -> dict:
     """`invariant_report` against the exact values after `elapsed`, with the angular
@@ -107,7 +111,9 @@ def full_invariant_report(initial: dict, final: dict, scales: dict, viscosity: f
     a = report["angular_impulse"]
     a["growth"] = a["final"] - a["initial"]
     a["expected_growth"] = a["expected"] - a["initial"]
-    if a["expected_growth"] != 0.0:
+    # a relative error only where the exact growth is more than round-off of the scale
+    # (a flow of zero circulation, past a body, grows by 4 nu Gamma t = round-off)
+    if abs(a["expected_growth"]) > ROUND_OFF * scales["angular_impulse"]:
         a["growth_relative_error"] = abs(a["growth"] / a["expected_growth"] - 1.0)
     return report
 

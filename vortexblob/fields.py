@@ -146,6 +146,17 @@ def read(path):
                     for k, v in data.items()}
 
 
+def read_bodies(path) -> list:
+    """The walls `write_bodies` wrote: one (N, 2) node array per body."""
+    import meshio
+
+    mesh = meshio.read(path)
+    lines = np.concatenate([c.data for c in mesh.cells if c.type == "line"])
+    ends = np.flatnonzero(lines[:, 1] < lines[:, 0])  # each body's closing line
+    starts = np.concatenate(([0], lines[ends, 0][:-1] + 1))
+    return [mesh.points[a:b + 1, :2] for a, b in zip(starts, lines[ends, 0])]
+
+
 def write_bodies(path, bodies):
     """The bodies' walls as closed polylines (line cells), for ParaView."""
     import meshio

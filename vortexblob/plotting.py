@@ -38,6 +38,7 @@ class StoredRun:
         from .scene import from_dict
 
         out = Path(out)
+        self.out = out
         info = json.loads((out / "run.json").read_text())
         self.scene = from_dict(info["scene"], info.get("source", str(out / "run.json")))
         self.rows = io.read_csv(out / "diagnostics.csv")
@@ -59,6 +60,20 @@ class StoredRun:
         positions, data = io.read_vtu(path)
         area = np.full(positions.shape[0], self.scene.discretization.spacing ** 2)
         return Blobs(positions, data["circulation"], data["core_radius"], area)
+
+    def outlines(self, t=None) -> list:
+        """Each body's wall, (N, 2) nodes, at its pose of time t (None: the last snapshot):
+        from bodies.pvd's snapshot nearest t where the bodies move, else from the scene."""
+        from . import fields, io
+
+        index = self.out / "bodies.pvd"
+        if index.exists():
+            entries = io.read_pvd(index)
+            t = self.time if t is None else t
+            _, name = min(entries, key=lambda e: abs(e[0] - t))
+            return fields.read_bodies(self.out / name)
+        h = self.scene.discretization.spacing
+        return [spec.build(h).nodes for spec in self.scene.bodies]
 
     def vorticity(self, points, blobs=None):
         """The blob field of the last snapshot (or of `blobs`) at the points."""
@@ -114,9 +129,8 @@ def vorticity_figure(plt, run, path):
     # with bodies the wall's thin layer would set the scale: take the 99th percentile
     top = float(np.percentile(np.abs(omega), 99) if run.scene.bodies else np.abs(omega).max())
     im = ax.pcolormesh(gx, gy, omega, shading="auto", cmap="RdBu_r", vmin=-top, vmax=top)
-    for spec in run.scene.bodies:
-        body = spec.build(run.scene.discretization.spacing)
-        ax.fill(*body.nodes.T, color="0.6", zorder=3)
+    for nodes in run.outlines():
+        ax.fill(*nodes.T, color="0.6", zorder=3)
     fig.colorbar(im, ax=ax, label="vorticity")
     ax.set_title(f"blob vorticity, t = {run.time:.4g}")
     if run.solution is not None:
@@ -226,9 +240,10 @@ def trajectory_figure(plt, run, rows, path):
 
 
 def forces_figure(plt, run, csv_path, path):
-    """cd and cl against time from forces.csv; for one circle in a free stream against
-    T = t U / R, with the Collins-Dennis early-time series and, at Re = 550 or 3000, the
-    digitised curve of Koumoutsakos & Leonard (1995)."""
+    """cd and cl against time from forces.csv; for one circle in a free stream (or towed
+    through fluid at rest) against T = t U / R, with the Collins-Dennis early-time series
+    and, at Re = 550 or 3000, the digitised curve of Koumoutsakos & Leonard (1995); for
+    the hovering ellipse at Re = 75, beside Eldredge's curves (`hover_figure`)."""
     from . import analytic, io
     from .bodies import settled
 
@@ -240,8 +255,10 @@ def forces_figure(plt, run, csv_path, path):
     cd = np.array([float(r["cd"]) for r in rows])
     cl = np.array([float(r["cl"]) for r in rows])
     scene = run.scene
-    speed = float(np.hypot(*scene.flow.freestream))
+    speed = float(np.hypot(*scene.flow.freestream)) or _towing_speed(scene)
     circle = len(scene.bodies) == 1 and scene.bodies[0].type == "circle" and speed > 0
+    if _hovering(scene):
+        return hover_figure(plt, run, rows, path)
     fig, ax = plt.subplots(figsize=(8, 4.5))
     if circle:
         radius = scene.bodies[0].radius
@@ -277,6 +294,64 @@ def forces_figure(plt, run, csv_path, path):
         ax.set_ylim(min(settled.min(), 0.0) - 0.1, 1.3 * max(settled.max(), 0.0) + 0.1)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def _towing_speed(scene) -> float:
+    """The speed of one body towed at a constant velocity through fluid at rest, else 0
+    (its drag is the held body's in a stream of that speed)."""
+    if len(scene.bodies) != 1 or scene.bodies[0].motion is None:
+        return 0.0
+    m = scene.bodies[0].motion
+    if m.rotation_rate or any(o.amplitude for o in m.oscillations):
+        return 0.0
+    return float(np.hypot(*m.velocity))
+
+
+def _hovering(scene) -> bool:
+    """One ellipse in fluid at rest stroking along x while it pitches, at Re = U c / nu
+    of 75 (U its reference speed): Wang, Birch & Dickinson's hovering wing, which
+    Eldredge's curves describe."""
+    from .bodies.specs import reference_speed
+
+    if len(scene.bodies) != 1 or scene.flow.has_freestream:
+        return False
+    spec = scene.bodies[0]
+    axes = {o.of for o in spec.motion.oscillations} if spec.motion is not None else set()
+    if spec.type != "ellipse" or not {"x", "angle"} <= axes:
+        return False
+    reynolds = reference_speed(spec, scene) * 2 * max(spec.semi_axes) / scene.viscosity
+    return abs(reynolds / 75.0 - 1.0) < 0.01
+
+
+def hover_figure(plt, run, rows, path):
+    """Lift and drag of the hovering wing in Eldredge's (2007) normalisation beside his
+    curves (`analytic.hover_coefficients`), against t / T."""
+    from . import analytic
+    from .bodies.specs import reference_speed
+
+    scene = run.scene
+    spec = scene.bodies[0]
+    stroke = next(o for o in spec.motion.oscillations if o.of == "x")
+    t = np.array([float(r["t"]) for r in rows])
+    fx = np.array([float(r["fx"]) for r in rows])
+    fy = np.array([float(r["fy"]) for r in rows])
+    motion = spec.motion_of(scene.time.start)
+    u = np.array([motion(ti).velocity[0] for ti in t])
+    phase, cl, cd = analytic.hover_coefficients(
+        t - scene.time.start, fx, fy, reference_speed(spec, scene), 2 * max(spec.semi_axes),
+        1.0 / stroke.frequency, u)
+    fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    for ax, name, mine in ((axes[0], "cl", cl), (axes[1], "cd", cd)):
+        ax.plot(*analytic.eldredge_hover(name), "k-", lw=1.0, label="Eldredge (2007)")
+        ax.plot(phase, mine, "C0-", lw=1.0, label=f"{scene.name} (vorticity impulse)")
+        ax.set_ylabel({"cl": "lift / (0.6 U^2 c)", "cd": "drag / (0.7 U^2 c)"}[name])
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+        ax.set_ylim(-2.5, 3.0)
+    axes[1].set_xlabel("t / T")
+    axes[0].set_title("hovering ellipse, Re = 75: Wang, Birch & Dickinson kinematics")
     fig.tight_layout()
     _save(fig, path)
 
@@ -330,9 +405,8 @@ def movie(out: Path, fps=6) -> list:
         image = ax.pcolormesh(xs, ys, omega, shading="auto", cmap="RdBu_r", vmin=-top,
                               vmax=top)
         fig.colorbar(image, ax=ax, label="vorticity")
-        for spec in run.scene.bodies:
-            body = spec.build(run.scene.discretization.spacing)
-            ax.fill(*body.nodes.T, color="0.6", zorder=3)
+        walls = [ax.fill(*nodes.T, color="0.6", zorder=3)[0] for nodes in run.outlines(t0)]
+        moving = (out / "bodies.pvd").exists()
         ax.set_aspect("equal")
         ax.set_xlabel("x")
         ax.set_ylabel("y")
@@ -342,7 +416,10 @@ def movie(out: Path, fps=6) -> list:
             t, xs, ys, omega = frames[k]
             image.set_array(omega.ravel())
             title.set_text(f"{run.scene.name}: vorticity, t = {t:.4g}")
-            return image, title
+            if moving:  # each body at its pose of the frame
+                for patch, nodes in zip(walls, run.outlines(t)):
+                    patch.set_xy(nodes)
+            return image, title, *walls
 
         clip = animation.FuncAnimation(fig, draw, frames=len(frames), blit=False)
         from .io import atomic_path

@@ -17,7 +17,7 @@ import numpy as np
 
 from . import diffusion
 from . import io as vio
-from .bodies import FORCE_COLUMNS
+from .bodies import FORCE_COLUMNS, KINEMATICS_COLUMNS
 from .schema import InputError
 
 log = logging.getLogger(__name__)
@@ -25,8 +25,9 @@ log = logging.getLogger(__name__)
 #: The files and folders a run writes (and `--force` removes, nothing else).
 OUTPUTS = ("summary.json", "diagnostics.csv", "particles.pvd", "particles", "checkpoint.npz",
            "run.json", "error.log", "vorticity.png", "history.png", "profile.png",
-           "trajectories.png", "forces.csv", "forces.png", "fields", "fields.pvd",
-           "bodies.vtu", "vorticity.gif", "vorticity.mp4")
+           "trajectories.png", "forces.csv", "forces.png", "kinematics.csv", "fields",
+           "fields.pvd", "bodies.vtu", "bodies.pvd", "bodies", "vorticity.gif",
+           "vorticity.mp4")
 
 
 class OutputError(InputError):
@@ -49,7 +50,7 @@ class Recorder:
 
     def __init__(self, sim, out: Path, resume: bool, force: bool):
         self.sim, self.out = sim, out
-        self.rows, self.entries, self.field_entries = [], [], []
+        self.rows, self.entries, self.field_entries, self.body_entries = [], [], [], []
         self.wall_before = 0.0
         self.resumed = False
         self.scene_key = json.dumps(sim.scene.to_dict(), sort_keys=True)
@@ -84,6 +85,8 @@ class Recorder:
             self.entries = [tuple(e) for e in json.loads(str(state["entries"]))]
             self.field_entries = [tuple(e) for e in
                                   json.loads(str(state.get("field_entries", "[]")))]
+            self.body_entries = [tuple(e) for e in
+                                 json.loads(str(state.get("body_entries", "[]")))]
             self.wall_before = float(state["wall"])
         except (KeyError, ValueError) as error:
             raise OutputError(f"{path}: incomplete checkpoint ({error})") from None
@@ -105,6 +108,18 @@ class Recorder:
         vio.write_csv(self.out / "diagnostics.csv", self.rows, sim.columns())
         if sim.bodies.force_rows:
             vio.write_csv(self.out / "forces.csv", sim.bodies.force_rows, FORCE_COLUMNS)
+        if sim.bodies.kinematics_rows:
+            vio.write_csv(self.out / "kinematics.csv", sim.bodies.kinematics_rows,
+                          KINEMATICS_COLUMNS)
+        if getattr(sim.bodies, "moving", False):
+            from . import fields
+
+            outline = f"bodies/step_{sim.step_count:06d}.vtu"
+            (self.out / "bodies").mkdir(exist_ok=True)
+            fields.write_bodies(self.out / outline, sim.bodies.shapes)
+            self.body_entries = [e for e in self.body_entries if e[0] != sim.time] + \
+                [(sim.time, outline)]
+            vio.write_pvd(self.out / "bodies.pvd", self.body_entries)
         if sim.scene.output.field_spacing > 0:
             from . import fields
 
@@ -120,6 +135,7 @@ class Recorder:
                              scene=np.str_(self.scene_key), rows=np.str_(json.dumps(self.rows)),
                              entries=np.str_(json.dumps(self.entries)),
                              field_entries=np.str_(json.dumps(self.field_entries)),
+                             body_entries=np.str_(json.dumps(self.body_entries)),
                              wall=np.float64(wall))
 
     def finish(self, summary):

@@ -272,7 +272,8 @@ def apply_overrides(data: dict, overrides: dict, source: str) -> dict:
                 node = node[int(part)]
             else:
                 if part not in node:
-                    if depth == 0 and part in TABLES:
+                    if (depth == 0 and part in TABLES) or (
+                            depth == 2 and parts[0] == "bodies" and part == "motion"):
                         node[part] = {}
                     else:
                         raise SceneError(source, "--set", dotted, f"no table {where!r}")

@@ -85,7 +85,9 @@ class Simulation:
     """Blobs advected by their Biot-Savart velocity (Eq. 40) and diffused by a scheme,
     with the scene's bodies (`bodies.Bodies`, or `bodies.NoBodies`) as the boundaries."""
 
-    def __init__(self, scene, blobs=None):
+    def __init__(self, scene, blobs=None, motions=None):
+        """`motions`: one per body of the scene (a callable t -> `bodies.Kinematics`, or
+        None at rest) in the place of the case file's motion tables."""
         self.scene = scene
         self.kernel = kernels.get(scene.discretization.kernel)
         self.integrator = integrators.get(scene.time.integrator)
@@ -95,7 +97,7 @@ class Simulation:
         self.timers = Timers()
         # the blobs, the bodies they flow past, the diffusion scheme and the checks
         blobs = initial.make_blobs(scene) if blobs is None else blobs
-        self.bodies = bodies.Bodies.of_scene(scene, self.timers)
+        self.bodies = bodies.Bodies.of_scene(scene, self.timers, motions)
         self.blobs = self.bodies.place(blobs)
         scale, extent = self.bodies.scales()
         self.scheme = diffusion.build(scene, walls=self.bodies.images)
@@ -164,7 +166,7 @@ class Simulation:
         dt = t1 - t0
         self._integrate(t0, dt)
         self._redistribute(dt)
-        self.blobs.positions = self.bodies.reflect(self.blobs.positions)
+        self.blobs.positions = self.bodies.reflect(self.blobs.positions, t1)
         self.step_count, self.time = self.step_count + 1, t1
         self.watch.check(self.blobs, self.reference, self.step_count, self.time,
                          removed=self.bodies.removed_circulation)

@@ -3,7 +3,9 @@
 meant to leave the results alone leaves them alone.
 
 On the machine the data were made on the runs repeat them bit for bit; the bound below,
-1e-12 relative, leaves room only for round-off of another CPU's vector width."""
+1e-12 of max(|a|, |b|, 1), leaves room only for round-off of another CPU's vector width
+(the runs' scales, circulation, speed and radius, are of order one, so a sum that is 0.0
+on one CPU and 4e-19 on another is the same result)."""
 
 import csv
 import json
@@ -34,7 +36,7 @@ def differences(a, b, where=""):
         return [d for i, (x, y) in enumerate(zip(a, b)) for d in differences(x, y, f"{where}[{i}]")]
     if isinstance(a, float) and isinstance(b, (int, float)):
         same = a == b or (math.isnan(a) and math.isnan(b)) or \
-            abs(a - b) <= ROUND_OFF * max(abs(a), abs(b))
+            abs(a - b) <= ROUND_OFF * max(abs(a), abs(b), 1.0)
         return [] if same else [f"{where}: {a!r} != {b!r}"]
     return [] if a == b else [f"{where}: {a!r} != {b!r}"]
 

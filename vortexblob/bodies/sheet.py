@@ -176,7 +176,8 @@ class SheetSolver:
     """The no-slip sheet in the stream-function form: psi of the sheet plus psi of
     everything else is one constant psi_k on each body's panel midpoints (no flow
     through S between them, zero flow inside), and sum over body k of L gamma is its
-    circulation. The matrix depends on the panels only: it is factorised once."""
+    circulation. The matrix depends on the panels only: it is factorised once, and a
+    rigid motion of all the panels together leaves it as it is (`moved`)."""
 
     def __init__(self, panels: Panels):
         import scipy.linalg
@@ -191,6 +192,16 @@ class SheetSolver:
         a[n + panels.owner, np.arange(n)] = panels.length
         self.bodies = k
         self.lu = scipy.linalg.lu_factor(a)
+
+    def moved(self, panels: Panels, rigid: bool) -> "SheetSolver":
+        """The solver for the same panels moved: all by one rigid motion (`rigid`: the
+        matrix of panel-to-midpoint stream functions is unchanged), or each body its own
+        way (factorised again)."""
+        if not rigid:
+            return SheetSolver(panels)
+        out = object.__new__(SheetSolver)
+        out.panels, out.bodies, out.lu = panels, self.bodies, self.lu
+        return out
 
     def solve(self, psi_at_midpoints, circulation=None) -> np.ndarray:
         """gamma per panel given psi of everything but the sheet at the midpoints (up to
@@ -233,28 +244,167 @@ def sheet_streamfunction_sums(ax, ay, tx, ty, length, gamma, xt, yt, out):
         out[i] = total
 
 
+@njit(parallel=True, cache=True)
+def patch_velocity_sums(ax, ay, tx, ty, length, cx, cy, inside, xt, yt, u, v):
+    """u, v at the targets of unit vorticity spread evenly over the polygon of the panels
+    (counter-clockwise, one body). With z, zeta complex and c the centre (cx, cy),
+
+        u - i v = (1 / 2 pi i) int_A dA / (z - zeta)
+                = -(1 / 4 pi) sum_p I_p(z) - (i / 2) conj(z - c) [z inside],
+
+    I_p = int_p conj(zeta - c) dzeta / (z - zeta) = (conj(a - c) + conj(t) (xi + i eta))
+    ln((xi + i eta) / (xi - L + i eta)) - conj(t) L over panel p (start a, unit tangent t,
+    length L; xi, eta the target in its frame), Green's theorem in complex form. On a
+    panel (eta = 0) the log takes its limit from outside, whatever `inside` says there;
+    the field is continuous across the wall."""
+    for i in prange(xt.size):
+        total = 0j
+        on_wall = False
+        for p in range(ax.size):
+            xi, eta = panel_frame(xt[i], yt[i], ax[p], ay[p], tx[p], ty[p])
+            L = length[p]
+            floor = 1e-24 * L * L
+            r0 = max(xi * xi + eta * eta, floor)
+            r1 = max((xi - L) ** 2 + eta * eta, floor)
+            if abs(eta) <= 1e-12 * L and 0.0 < xi < L:
+                angle = -math.pi
+                on_wall = True
+            else:
+                angle = math.atan2(eta, xi - L) - math.atan2(eta, xi)
+            conj_t = complex(tx[p], -ty[p])
+            coefficient = complex(ax[p] - cx, cy - ay[p]) + conj_t * complex(xi, eta)
+            total += coefficient * complex(0.5 * math.log(r0 / r1), -angle) - conj_t * L
+        w = -total * INV_FOUR_PI
+        if inside[i] and not on_wall:
+            w += complex(0.0, -0.5) * complex(xt[i] - cx, cy - yt[i])
+        u[i] = w.real
+        v[i] = -w.imag
+
+
+@njit(parallel=True, cache=True)
+def patch_streamfunction_sums(ax, ay, tx, ty, length, xt, yt, out):
+    """psi at the targets of unit vorticity spread evenly over the polygon of the panels:
+    -(1 / 2 pi) int_A ln r dA, which Green's identity with the Laplacian of
+    r^2 (ln r - 1) / 4 turns into sum_p eta_p (pi psi_p + L_p / 4) / (2 pi), psi_p the
+    panel's unit stream function (`panel_streamfunction`) and eta_p the target's distance
+    from its line, inward (valid inside the body and out)."""
+    for i in prange(xt.size):
+        total = 0.0
+        for p in range(ax.size):
+            eta = panel_frame(xt[i], yt[i], ax[p], ay[p], tx[p], ty[p])[1]
+            psi = panel_streamfunction(xt[i], yt[i], ax[p], ay[p], tx[p], ty[p], length[p])
+            total += eta * (math.pi * psi + 0.25 * length[p])
+        out[i] = total * INV_TWO_PI
+
+
+def _patch_laurent(panels, mine, center, points=8):
+    """a_k = int_A (zeta - c)^k dA = (1 / 2 i) sum_p int_p conj(zeta - c) (zeta - c)^k dzeta
+    over `points` Gauss points a panel."""
+    nodes, weights = np.polynomial.legendre.leggauss(points)
+    a = np.column_stack((panels.ax[mine], panels.ay[mine]))
+    t = panels.tx[mine] + 1j * panels.ty[mine]
+    length = panels.length[mine]
+    coefficients = np.zeros(LAURENT_TERMS, complex)
+    for s, w in zip(nodes, weights):
+        p = a + (0.5 * (s + 1.0) * length)[:, None] * np.column_stack((t.real, t.imag))
+        z = (p[:, 0] - center[0]) + 1j * (p[:, 1] - center[1])
+        g = 0.5 * w * length * t * np.conj(z) / 2j
+        power = np.ones_like(z)
+        for k in range(LAURENT_TERMS):
+            coefficients[k] += np.sum(g * power)
+            power = power * z
+    return coefficients
+
+
+def patch_velocity(shapes, panels: Panels, vorticity, targets, centers, radii) -> np.ndarray:
+    """(N, 2) velocity at `targets` of vorticity[k] spread evenly over body k: the exact
+    panel sums within FAR_RADIUS radii of the body, its Laurent series beyond."""
+    t = np.asarray(targets, float).reshape(-1, 2)
+    out = np.zeros((len(t), 2))
+    for k, body in enumerate(shapes):
+        if not vorticity[k]:
+            continue
+        mine = panels.owner == k
+        cx, cy = (float(c) for c in centers[k])
+        near = np.hypot(t[:, 0] - cx, t[:, 1] - cy) < FAR_RADIUS * radii[k]
+        z = t[near]
+        u, v = np.empty(len(z)), np.empty(len(z))
+        patch_velocity_sums(*(np.ascontiguousarray(a[mine]) for a in (
+            panels.ax, panels.ay, panels.tx, panels.ty, panels.length)), cx, cy,
+            body.contains(z), np.ascontiguousarray(z[:, 0]), np.ascontiguousarray(z[:, 1]),
+            u, v)
+        out[near] += vorticity[k] * np.column_stack((u, v))
+        z = t[~near]
+        u, v = np.empty(len(z)), np.empty(len(z))
+        laurent_sums(_patch_laurent(panels, mine, centers[k]), cx, cy,
+                     np.ascontiguousarray(z[:, 0]), np.ascontiguousarray(z[:, 1]), u, v)
+        out[~near] += vorticity[k] * np.column_stack((u, v))
+    return out
+
+
 class Sheet:
     """The no-slip sheet of a set of bodies in a free stream: its strength given the
     velocity of everything else at the panels' quarter points, and its velocity and
-    stream function at any points. Each body's sheet carries no net circulation."""
+    stream function at any points. A body at rest's sheet carries no net circulation.
+
+    A moving body (`moved`) keeps the flow inside it the rigid motion: the sheet meets
+    the motion's stream function on the wall (`strength(..., wall_psi)`), the velocity
+    of everything else includes the body's own vorticity 2 W spread over it
+    (`rotation_velocity`), and the sheet is the slip relative to the wall."""
 
     def __init__(self, shapes, freestream=(0.0, 0.0)):
-        self.panels = Panels.of(shapes)
+        self.shapes = list(shapes)
+        self.panels = Panels.of(self.shapes)
         self.solver = SheetSolver(self.panels)
         self.freestream = np.asarray(freestream, float)
-        self.centers = [b.nodes.mean(axis=0) for b in shapes]
+        self._place()
+
+    def _place(self):
+        self.centers = [b.nodes.mean(axis=0) for b in self.shapes]
         self.radii = [float(np.hypot(*(b.nodes - c).T).max())
-                      for b, c in zip(shapes, self.centers)]
+                      for b, c in zip(self.shapes, self.centers)]
+
+    def moved(self, shapes, rigid: bool):
+        """The sheet's panels at the bodies' new poses (`rigid`: all moved together)."""
+        self.shapes = list(shapes)
+        self.panels = Panels.of(self.shapes)
+        self.solver = self.solver.moved(self.panels, rigid)
+        self._place()
 
     @property
     def quarter_points(self) -> np.ndarray:
         return self.solver.quarter_points
 
-    def strength(self, velocity_at_quarters) -> np.ndarray:
+    def strength(self, velocity_at_quarters, wall_psi=None, circulation=None) -> np.ndarray:
         """gamma cancelling the slip of the free stream plus the velocity given at the
-        quarter points (the blobs')."""
-        return self.solver.solve(self.solver.psi_from_flux(velocity_at_quarters,
-                                                           self.freestream))
+        quarter points (the blobs'), relative to walls whose stream function at the
+        midpoints is `wall_psi` (None: at rest), each body's sheet of net circulation
+        `circulation[k]` (None: 0)."""
+        psi = self.solver.psi_from_flux(velocity_at_quarters, self.freestream)
+        if wall_psi is not None:
+            psi = psi - wall_psi
+        return self.solver.solve(psi, circulation)
+
+    def rotation_velocity(self, rates, points) -> np.ndarray:
+        """(N, 2) velocity at `points` of each body's vorticity 2 W_k of solid rotation."""
+        return patch_velocity(self.shapes, self.panels, 2.0 * np.asarray(rates, float),
+                              points, self.centers, self.radii)
+
+    def rotation_streamfunction(self, rates, points) -> np.ndarray:
+        """(N,) psi at `points` of each body's vorticity 2 W_k of solid rotation."""
+        points = np.asarray(points, float)
+        out = np.zeros(len(points))
+        p = self.panels
+        for k, w in enumerate(rates):
+            if not w:
+                continue
+            mine = p.owner == k
+            psi = np.empty(len(points))
+            patch_streamfunction_sums(*(np.ascontiguousarray(a[mine]) for a in (
+                p.ax, p.ay, p.tx, p.ty, p.length)), np.ascontiguousarray(points[:, 0]),
+                np.ascontiguousarray(points[:, 1]), psi)
+            out += 2.0 * w * psi
+        return out
 
     def velocity(self, gamma, points) -> np.ndarray:
         """(N, 2) velocity of the sheet gamma at `points`."""

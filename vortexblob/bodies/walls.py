@@ -56,6 +56,12 @@ class Wall:
         self.dt = float(dt)
         self._flux_weights = None
 
+    def moved(self, shapes):
+        """The walls at the bodies' new poses (the flux weights found again when asked)."""
+        self.shapes = list(shapes)
+        self.panels = Panels.of(self.shapes)
+        self._flux_weights = None
+
     # ---- keeping blobs outside ---------------------------------------------------
 
     def inside(self, points) -> np.ndarray:
@@ -264,8 +270,44 @@ class Wall:
         weights = csr_matrix(weights.multiply(1.0 / total[None, :]))
         used = np.flatnonzero(np.diff(weights.indptr) > 0)   # nodes some panel feeds
         nodes, weights = nodes[used], weights[used]
+        if self.keep_flux_moments:
+            weights = self._keep_moments(nodes, weights, scale / math.sqrt(math.pi))
         self._flux_weights = (nodes, weights)
         return self._flux_weights
+
+    #: Whether each panel's flux keeps its first moments (`_keep_moments`): set for
+    #: moving walls, whose offset from the lattice changes from step to step.
+    keep_flux_moments = False
+
+    def _keep_moments(self, nodes, weights, depth):
+        """The weights rescaled node by node, w_i (c + b . (x_i - m_p) / h), so that each
+        panel's flux keeps its circulation and lands with its centroid at m_p + depth n_p:
+        the panel's midpoint, at the mean depth of the half-space heat kernel (s / sqrt(pi),
+        s = 2 sqrt(nu dt)). The cells' discrete moments otherwise depend on the wall's
+        offset from the lattice, which a moving wall changes every step. A panel whose
+        nodes lie on one line keeps its weights."""
+        from scipy.sparse import csc_matrix
+
+        p = self.panels
+        h = self.spacing
+        w = csc_matrix(weights)
+        panel = np.repeat(np.arange(len(p)), np.diff(w.indptr))
+        node = w.indices
+        r = (nodes[node] - p.midpoints[panel]) / h
+        basis = np.column_stack((np.ones(len(node)), r))                 # (E, 3)
+        gram = np.zeros((len(p), 3, 3))
+        np.add.at(gram, panel, w.data[:, None, None] * basis[:, :, None] * basis[:, None, :])
+        target = np.column_stack((np.ones(len(p)), depth * p.normals / h))
+        coefficients = np.zeros((len(p), 3))
+        coefficients[:, 0] = 1.0
+        scale = np.abs(gram).max(axis=(1, 2))
+        solvable = np.abs(np.linalg.det(gram)) > 1e-9 * scale ** 3  # nodes not on one line
+        coefficients[solvable] = np.linalg.solve(gram[solvable],
+                                                 target[solvable, :, None])[..., 0]
+        data = w.data * (basis * coefficients[panel]).sum(axis=1)
+        from scipy.sparse import csr_matrix
+
+        return csr_matrix(csc_matrix((data, node, w.indptr), shape=w.shape))
 
     def shed(self, positions, circulation, gamma):
         """The blobs after the sheet gamma has left the wall onto the fluid nodes."""

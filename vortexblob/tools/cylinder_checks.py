@@ -1,5 +1,6 @@
 """The impulsively started cylinder's drag against the published curves, from the
-forces.csv of runs of cases/cylinder_re550.toml (or cylinder_re3000.toml).
+forces.csv of runs of cases/cylinder_re550.toml (or cylinder_re3000.toml), held in the
+stream or towed through fluid at rest.
 
     vortexblob tool cylinder_checks RUN_DIR [RUN_DIR ...]
 
@@ -27,7 +28,9 @@ def checks(run: Path) -> dict:
         last = io.read_csv(run / "diagnostics.csv")[-1]
         summary = {"n_blobs": int(last["n_blobs"]), "wall_seconds": float(last["wall_seconds"])}
     body = info["bodies"][0]
-    speed = float(np.hypot(*info["flow"]["freestream"]))
+    # the free stream's speed, or a towed cylinder's in fluid at rest
+    speed = float(np.hypot(*info["flow"]["freestream"])) or float(
+        np.hypot(*body.get("motion", {}).get("velocity", (0.0, 0.0))))
     radius = body["radius"]
     reynolds = 2.0 * radius * speed / info["flow"]["viscosity"]
     rows = settled(io.read_csv(run / "forces.csv"), "0")
