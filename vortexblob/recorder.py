@@ -111,7 +111,7 @@ class Recorder:
         if sim.bodies.kinematics_rows:
             vio.write_csv(self.out / "kinematics.csv", sim.bodies.kinematics_rows,
                           KINEMATICS_COLUMNS)
-        if getattr(sim.bodies, "moving", False):
+        if sim.bodies.moving:
             from . import fields
 
             outline = f"bodies/step_{sim.step_count:06d}.vtu"

@@ -50,6 +50,7 @@ class NoBodies:
     removed_circulation = 0.0
     force_rows = ()
     kinematics_rows = ()
+    moving = False
 
     def __init__(self, freestream=None):
         self.freestream = None if freestream is None else np.asarray(freestream, float)

@@ -60,8 +60,7 @@ def body_impulses(shape, state) -> np.ndarray:
     x, y = shape.nodes.T
     x1, y1 = np.roll(x, -1), np.roll(y, -1)
     cross = x * y1 - x1 * y
-    area = 0.5 * cross.sum()
-    centroid = np.array([((x + x1) * cross).sum(), ((y + y1) * cross).sum()]) / (6 * area)
+    area, centroid = shape.area, shape.centroid
     polar = ((x * x + x * x1 + x1 * x1 + y * y + y * y1 + y1 * y1) * cross).sum() / 12.0
     w = state.rotation_rate
     uc = state.wall_velocity(centroid[None, :])[0]
@@ -156,9 +155,7 @@ class ForceLog:
         wall (`pressure`, `shear`: (K, 2), `moments`: (K,), `surface_forces`)."""
         change = (np.asarray(impulses, float) - self.last) / dt
         self.last = np.asarray(impulses, float).copy()
-        fx, fy = -change[:2]
-        if change[3] or change[4]:
-            fx, fy = fx + change[3], fy + change[4]
+        fx, fy = change[3:5] - change[:2]
         mz = change[2] + change[5] - (pivot[0] * fy - pivot[1] * fx)
         scale = self.dynamic * self.lengths[0]
         self.rows.append({"t": t, "step": step, "body": self.label,

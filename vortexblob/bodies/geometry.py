@@ -68,6 +68,14 @@ class Body:
         x, y = self.nodes.T
         return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
 
+    @property
+    def centroid(self) -> np.ndarray:
+        x, y = self.nodes.T
+        x1, y1 = np.roll(x, -1), np.roll(y, -1)
+        cross = x * y1 - x1 * y
+        return np.array([((x + x1) * cross).sum(), ((y + y1) * cross).sum()]) / (
+            3.0 * cross.sum())
+
     def contains(self, points) -> np.ndarray:
         """True for the points strictly inside the polygon (crossing number)."""
         p = np.asarray(points, float).reshape(-1, 2)

@@ -129,11 +129,7 @@ class PolygonSpec(BodySpec):
 
     def center_point(self):
         """The polygon's centroid."""
-        x, y = np.asarray(self.points, float).T
-        x1, y1 = np.roll(x, -1), np.roll(y, -1)
-        cross = x * y1 - x1 * y
-        return np.array([((x + x1) * cross).sum(), ((y + y1) * cross).sum()]) / (
-            3.0 * cross.sum())
+        return Body(np.asarray(self.points, float), 0.0).centroid
 
     def to_resolve(self, factor):
         return "points", f"scaled up by {factor:.3g} about any point it resolves"
