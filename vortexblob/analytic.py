@@ -286,3 +286,57 @@ def hover_coefficients(t, fx, fy, speed, length, period, stroke_velocity):
     sign = -np.sign(np.asarray(stroke_velocity, float))
     return (np.asarray(t) / period, np.asarray(fy) / dynamic / HOVER_LIFT_PEAK,
             sign * np.asarray(fx) / dynamic / HOVER_DRAG_PEAK)
+
+
+# ---- the cylinder oscillating in line ------------------------------------------
+
+def stokes_oscillating_cylinder(beta):
+    """(C_m, C_d KC) of a circle oscillating in line with small amplitude in viscous fluid
+    at rest, from Stokes' (1851) linear solution, beta = D^2 f / nu. The force on a circle
+    of radius a moving at U e^(i w t) is -i w rho pi a^2 U (1 + 4 K1(k a) / (k a K0(k a))),
+    k = sqrt(i w / nu), k a = sqrt(i pi beta / 2): its part in phase with the acceleration
+    is the added mass (C_m - 1) rho pi a^2, its part in phase with the velocity a linear
+    damping whose Fourier-averaged Morison drag coefficient is C_d (`morison_coefficients`).
+    Wang's (1968) expansion for large beta is `wang_coefficients`."""
+    from scipy.special import kve
+
+    ka = np.sqrt(1j * np.pi * np.asarray(beta, float) / 2.0)
+    ratio = 4.0 * kve(1, ka) / (ka * kve(0, ka))
+    # F / (rho pi a^2 w U) = -i (1 + ratio): added mass 1 + Re(ratio), damping -Im(ratio)
+    # per unit rho pi a^2 w; C_d KC = (3 pi / 4) (damping / (rho U D)) (2 pi U / (w D)).
+    damping = -ratio.imag
+    return 2.0 + ratio.real, 3.0 * np.pi ** 3 / 8.0 * damping
+
+
+def wang_coefficients(beta):
+    """(C_m, C_d KC) of Wang's (1968, J. Fluid Mech. 32, 55-68) expansion for KC << 1 and
+    beta >> 1: C_m = 2 + 4 (pi beta)^(-1/2) + (pi beta)^(-3/2), C_d KC = (3 pi^3 / 2)
+    ((pi beta)^(-1/2) + (pi beta)^(-1) - (pi beta)^(-3/2) / 4); the C_m of a fluid
+    oscillating past the circle at rest, one more than the body's added mass."""
+    x = 1.0 / np.sqrt(np.pi * np.asarray(beta, float))
+    return 2.0 + 4.0 * x + x ** 3, 1.5 * np.pi ** 3 * (x + x * x - 0.25 * x ** 3)
+
+
+def morison_coefficients(t, force, velocity, acceleration, diameter, frequency, speed):
+    """(C_a, C_d) of the Morison fit F = -C_a rho (pi D^2 / 4) dU/dt - 0.5 rho C_d D U |U|
+    (rho = 1) to the in-line force on a body moving at U = U_m cos(w t + phase) through
+    fluid at rest, by Fourier averages over whole periods of the samples: C_a from F's part
+    in phase with the acceleration, C_d = -(3 pi / 2) <F U> / (rho D U_m^3), the quadratic
+    drag that dissipates the same work over a period. `t` must span whole
+    periods; the samples are trapezoid-weighted."""
+    t, f = np.asarray(t, float), np.asarray(force, float)
+    u, a = np.asarray(velocity, float), np.asarray(acceleration, float)
+    span = t[-1] - t[0]
+    periods = span * frequency
+    if abs(periods - round(periods)) > 1e-6 or round(periods) < 1:
+        raise ValueError(f"the samples span {periods:.4f} periods, not a whole number")
+    w = 2.0 * np.pi * frequency
+
+    def mean(g):
+        return np.trapezoid(g, t) / span
+
+    # <u^2> = U_m^2 / 2 and <a^2> = U_m^2 w^2 / 2 over whole periods.
+    c_a = -mean(f * a) / (np.pi * diameter ** 2 / 4.0) / (0.5 * speed ** 2 * w ** 2)
+    # <U^2 |U|> = (4 / (3 pi)) U_m^3 over whole periods; the inertia term drops out.
+    c_d = -1.5 * np.pi * mean(f * u) / (diameter * speed ** 3)
+    return c_a, c_d

@@ -162,6 +162,35 @@ def test_the_exact_moment_of_the_rotated_cylinder_tends_to_its_steady_value():
     assert u[0] == pytest.approx(1.0, abs=1e-9) and abs(u[1]) < 1e-12
 
 
+def test_stokes_oscillating_cylinder_has_its_limits_and_wangs_expansion():
+    """Stokes' linear solution against what it must meet: Wang's large-beta expansion
+    (its next term is O((pi beta)^-2), so the two agree to 1e-4 at beta = 100 and to 1e-9
+    at 10^5), the potential added mass C_m = 2 as beta grows, and the Stokes-layer damping
+    C_d KC = (3 pi^3 / 2) (pi beta)^(-1/2) at leading order."""
+    for beta, tol in ((100.0, 1e-4), (1e5, 1e-9)):
+        exact, wang = analytic.stokes_oscillating_cylinder(beta), analytic.wang_coefficients(beta)
+        assert exact[0] == pytest.approx(wang[0], rel=tol)
+        assert exact[1] == pytest.approx(wang[1], rel=tol)
+    cm, cdkc = analytic.stokes_oscillating_cylinder(1e9)
+    assert cm == pytest.approx(2.0, abs=1e-3)
+    assert cdkc == pytest.approx(1.5 * math.pi ** 3 / math.sqrt(math.pi * 1e9), rel=1e-4)
+
+
+def test_the_morison_fit_recovers_a_morison_force():
+    """A force made of a known added mass and quadratic drag, sampled over two periods at
+    an arbitrary phase, gives back both coefficients; a span of a fraction of a period is
+    refused."""
+    f, speed = 2.0, 0.8
+    t = np.linspace(0.25, 1.25, 801)
+    u = speed * np.cos(2 * math.pi * f * t + 0.3)
+    a = -2 * math.pi * f * speed * np.sin(2 * math.pi * f * t + 0.3)
+    force = -1.23 * math.pi / 4 * a - 0.5 * 5.5 * u * np.abs(u)
+    c_a, c_d = analytic.morison_coefficients(t, force, u, a, 1.0, f, speed)
+    assert c_a == pytest.approx(1.23, rel=1e-5) and c_d == pytest.approx(5.5, rel=1e-4)
+    with pytest.raises(ValueError, match="periods"):
+        analytic.morison_coefficients(t[:300], force[:300], u[:300], a[:300], 1.0, f, speed)
+
+
 @pytest.mark.parametrize("keys, table, key", [
     ({"speed": 1.0}, "bodies[0].motion", "speed"),
     ({"oscillations": [{"of": "z", "amplitude": 1.0, "frequency": 1.0}]},

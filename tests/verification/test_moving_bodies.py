@@ -96,3 +96,39 @@ def test_a_towed_cylinder_feels_the_held_cylinders_drag():
     assert rms < 1e-3
     lift = np.array([r["cl"] for r in towed.forces[1:]])
     assert np.abs(lift).max() < 1e-3 * t[1:].min()
+
+
+def stokes_coefficients(spacing, dt):
+    """(C_a, C_d) of the Morison fit to the in-line impulse force over the second period
+    of the shipped small-amplitude case (KC = 0.5, beta = 100), run to t = 1."""
+    sim = Simulation(load_case(ROOT / "cases" / "oscillating_cylinder_stokes.toml", {
+        "discretization.spacing": spacing, "time.dt": dt, "time.end": 1.0}))
+    sim.advance_to(1.0)
+    (wave,) = sim.scene.bodies[0].motion.oscillations
+    w, amplitude = 2 * np.pi * wave.frequency, wave.amplitude
+    t = np.array([r["t"] for r in sim.forces])
+    fx = np.array([r["fx"] for r in sim.forces])
+    keep = t >= 0.5 - 1e-9
+    u = -amplitude * w * np.sin(w * t[keep])
+    a = -amplitude * w * w * np.cos(w * t[keep])
+    return analytic.morison_coefficients(t[keep], fx[keep], u, a, 1.0, wave.frequency,
+                                         amplitude * w)
+
+
+@pytest.mark.slow
+def test_a_small_oscillation_has_stokes_added_mass_and_damping():
+    """KC = 0.5, beta = 100 (the Stokes layer 0.056 D; attached flow), second period:
+    the added mass within 0.5 % of Stokes' C_m - 1 = 1.2258 at h = 0.02 and 0.014
+    (-0.38 %, -0.22 % measured); the drag, the damping of a Stokes layer 2.8 and 4
+    spacings deep, is 28 % and 14 % above Stokes' C_d = 5.540 and converges at second
+    order (the error's ratio 2.0 for a spacing ratio 1.43 measured): extrapolated from
+    the two, within 2 % of Stokes (5.55 measured)."""
+    cm, cdkc = analytic.stokes_oscillating_cylinder(100.0)
+    added, drag = cm - 1.0, cdkc / 0.5
+    coarse, fine = stokes_coefficients(0.02, 0.01), stokes_coefficients(0.014, 0.005)
+    for c_a, _ in (coarse, fine):
+        assert c_a == pytest.approx(added, rel=0.005)
+    assert (coarse[1] - drag) / (fine[1] - drag) > 1.6
+    ratio2 = (0.02 / 0.014) ** 2
+    extrapolated = (ratio2 * fine[1] - coarse[1]) / (ratio2 - 1.0)
+    assert extrapolated == pytest.approx(drag, rel=0.02)
