@@ -16,6 +16,17 @@ from pathlib import Path
 EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_NUMERICAL, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 
 
+def _positive(kind):
+    """An argparse type: a value of `kind` above zero (argparse exits 2 naming the option)."""
+    def convert(text):
+        value = kind(text)
+        if not value > 0:
+            raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
+        return value
+    convert.__name__ = kind.__name__
+    return convert
+
+
 def _parser():
     from . import tools
 
@@ -43,7 +54,17 @@ def _parser():
     plot = sub.add_parser("plot", help="redraw every figure of a run from its stored files")
     plot.add_argument("run_dir", help="a run's output folder (finished or interrupted)")
     plot.add_argument("--movie", action="store_true",
-                      help="also vorticity.gif (and .mp4 with ffmpeg), a frame per snapshot")
+                      help="also a film, a frame per snapshot: vorticity.mp4 where ffmpeg is "
+                      "found (pip install vortexblob[movie]), else vorticity.gif")
+    plot.add_argument("--fps", type=_positive(int), default=6,
+                      help="the film's frames per second (default 6)")
+    plot.add_argument("--width", type=_positive(int), default=800,
+                      help="the film's width in pixels (default 800)")
+    plot.add_argument("--contours", action="store_true",
+                      help="contour lines of the vorticity on vorticity.png")
+    plot.add_argument("--streamlines", action="store_true",
+                      help="streamlines of the whole velocity (blobs, free stream, walls) on "
+                      "vorticity.png")
     paper = sub.add_parser("paper1d", help="the paper's 1D studies: tables, figures, REPORT.md")
     paper.add_argument("--out", default="runs/paper1d", help="output folder (default runs/paper1d)")
     paper.add_argument("--workers", type=int, help="processes for the initial-value problems "
@@ -85,9 +106,9 @@ def cmd_plot(args):
                if not (out / name).is_file()]
     if missing:
         raise InputError(f"{out}: not a run folder (no {', '.join(missing)})")
-    written = plotting.run_figures(out)
+    written = plotting.run_figures(out, contours=args.contours, streamlines=args.streamlines)
     if args.movie:
-        written += plotting.movie(out)
+        written += plotting.movie(out, fps=args.fps, width=args.width)
     print(f"wrote {', '.join(written)} in {out}")
     return EXIT_OK
 

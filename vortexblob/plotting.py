@@ -19,11 +19,11 @@ def _pyplot():
     return plt
 
 
-def _save(fig, path: Path):
+def _save(fig, path: Path, dpi=110):
     from .io import atomic_path
 
     with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
+        fig.savefig(tmp, dpi=dpi, format="png")
 
 
 class StoredRun:
@@ -84,15 +84,16 @@ class StoredRun:
                           cutoff=self.scene.discretization.cutoff)[0]
 
 
-def run_figures(out: Path):
-    """vorticity.png, history.png and, for axisymmetric scenes, profile.png, and for scenes
-    with a theory trajectories.png, drawn from the files of the run folder `out` alone."""
+def run_figures(out: Path, contours=False, streamlines=False):
+    """vorticity.png (with contour lines and streamlines if asked: `vorticity_figure`),
+    history.png and, for axisymmetric scenes, profile.png, and for scenes with a theory
+    trajectories.png, drawn from the files of the run folder `out` alone."""
     out = Path(out)
     run = StoredRun(out)
     plt = _pyplot()
     written = []
     try:
-        vorticity_figure(plt, run, out / "vorticity.png")
+        vorticity_figure(plt, run, out / "vorticity.png", contours, streamlines)
         history_figure(plt, run, run.rows, out / "history.png")
         written += ["vorticity.png", "history.png"]
         if run.solution is not None:
@@ -109,43 +110,162 @@ def run_figures(out: Path):
     return written
 
 
-def _field_window(run):
+#: A figure's pixel is the run's spacing, up to this many pixels along the longer side.
+FIELD_PIXELS = 900
+#: ... and at least this many: a small frame is sampled finer than the spacing.
+FIELD_MIN_PIXELS = 241
+#: The frame holds the blobs whose vorticity is above this fraction of the peak, and the
+#: bodies, with a margin of FRAME_MARGIN of its size (and three core radii).
+FRAME_FRACTION = 2e-3
+FRAME_MARGIN = 0.05
+#: With bodies, the colour scale is symmetric and clipped at this percentile of |omega|
+#: over the pixels above FRAME_FRACTION of the peak: the wall's thin layer would set it
+#: otherwise and the wake would be white.
+CLIP_PERCENTILE = 98.0
+
+
+def field_window(run, blobs=None, outlines=()):
+    """(lower-left corner, upper-right corner) of the frame: around the analytic solution
+    (three core radii) where the scene has one, else around where the vorticity is."""
     if run.solution is not None:
-        return run.solution.center(run.time), 3.0 * run.solution.core_radius(run.time)
-    p = run.blobs.positions
-    lo, hi = p.min(axis=0), p.max(axis=0)
-    return 0.5 * (lo + hi), 0.5 * float((hi - lo).max()) + 3 * float(run.blobs.core_radius.max())
+        center = np.asarray(run.solution.center(run.time), float)
+        half = 3.0 * run.solution.core_radius(run.time)
+        return center - half, center + half
+    b = run.blobs if blobs is None else blobs
+    omega = np.abs(b.vorticity)
+    keep = omega > FRAME_FRACTION * omega.max() if omega.size and omega.max() > 0 else None
+    points = [b.positions[keep]] if keep is not None and keep.any() else [b.positions]
+    points += [np.asarray(nodes, float) for nodes in outlines]
+    points = np.concatenate(points) if points else np.zeros((1, 2))
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    margin = FRAME_MARGIN * float((hi - lo).max()) + 3.0 * float(b.core_radius.max(initial=0.0))
+    return lo - margin, hi + margin
 
 
-def vorticity_figure(plt, run, path):
-    center, half = _field_window(run)
-    s = np.linspace(-half, half, 121)
-    gx, gy = np.meshgrid(center[0] + s, center[1] + s, indexing="ij")
+def _union(windows):
+    lo = np.min([w[0] for w in windows], axis=0)
+    hi = np.max([w[1] for w in windows], axis=0)
+    return lo, hi
+
+
+def field_grid(run, window, pixels=FIELD_PIXELS):
+    """(xs, ys) of a grid over `window` whose step is the run's spacing, coarser where the
+    longer side would have over `pixels` points, finer where it would have under
+    FIELD_MIN_PIXELS."""
+    lo, hi = window
+    extent = float((hi - lo).max())
+    h = run.scene.discretization.spacing
+    step = max(h, extent / pixels, 0.0) if extent > 0 else h
+    step = min(step, extent / (FIELD_MIN_PIXELS - 1)) if extent > 0 else step
+    xs = np.arange(lo[0], hi[0] + 0.5 * step, step)
+    ys = np.arange(lo[1], hi[1] + 0.5 * step, step)
+    return xs, ys
+
+
+def _vorticity_grid(run, xs, ys, blobs=None):
+    gx, gy = np.meshgrid(xs, ys, indexing="xy")
     grid = np.column_stack((gx.ravel(), gy.ravel()))
-    omega = run.vorticity(grid).reshape(gx.shape)
+    b = run.blobs if blobs is None else blobs
+    omega = run.vorticity(grid, b) if len(b) else np.zeros(len(grid))
+    return grid, omega.reshape(gx.shape)
+
+
+def colour_limit(run, omega) -> float:
+    """The symmetric colour scale's end: the peak without bodies, the CLIP_PERCENTILE of
+    the pixels that hold vorticity with them."""
+    magnitude = np.abs(np.asarray(omega))
+    peak = float(magnitude.max()) if magnitude.size else 0.0
+    if peak == 0.0:
+        return 1.0
+    if not run.scene.bodies:
+        return peak
+    return float(np.percentile(magnitude[magnitude > FRAME_FRACTION * peak], CLIP_PERCENTILE))
+
+
+def _figure_size(xs, ys, panels=1, width=6.4):
+    """Inches of a figure of `panels` field panels side by side, each `width` wide, of the
+    grid's aspect (bounded so that a long wake stays readable)."""
+    aspect = float(np.clip((ys[-1] - ys[0]) / max(xs[-1] - xs[0], 1e-300), 0.25, 2.0))
+    return (width * panels + 1.2 * panels, max(2.4, 0.8 * width * aspect + 0.9))
+
+
+def field_panel(ax, fig, xs, ys, omega, top, outlines, label="vorticity", cmap="RdBu_r",
+                contours=False):
+    """One field on `ax` as an image of its grid, pixel for pixel, with the bodies drawn
+    and, optionally, contour lines of the field."""
+    step = xs[1] - xs[0] if len(xs) > 1 else 1.0
+    extent = (xs[0] - step / 2, xs[-1] + step / 2, ys[0] - step / 2, ys[-1] + step / 2)
+    image = ax.imshow(omega, origin="lower", extent=extent, cmap=cmap, vmin=-top, vmax=top,
+                      interpolation="nearest")
+    if contours:
+        levels = top * np.array([-0.5, -0.2, -0.05, 0.05, 0.2, 0.5])
+        ax.contour(xs, ys, omega, levels=levels, colors="k", linewidths=0.4)
+    for nodes in outlines:
+        ax.fill(*np.asarray(nodes).T, color="0.6", zorder=3)
+    fig.colorbar(image, ax=ax, label=label, shrink=0.85)
+    ax.set_xlim(extent[:2])
+    ax.set_ylim(extent[2:])
+    ax.set_aspect("equal")
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    return image
+
+
+def vorticity_figure(plt, run, path, contours=False, streamlines=False):
+    """The last snapshot's vorticity at the run's resolution (`field_grid`), framed on
+    where it is, bodies at their pose; beside it the error against the analytic vorticity
+    where the scene has one; `contours` adds contour lines of the vorticity, `streamlines`
+    the streamlines of the whole velocity (`velocity_grid`)."""
+    outlines = run.outlines()
+    window = field_window(run, outlines=outlines)
+    xs, ys = field_grid(run, window)
+    grid, omega = _vorticity_grid(run, xs, ys)
     panels = 1 if run.solution is None else 2
-    fig, axes = plt.subplots(1, panels, figsize=(5.2 * panels, 4.4), squeeze=False)
+    fig, axes = plt.subplots(1, panels, figsize=_figure_size(xs, ys, panels), squeeze=False)
     ax = axes[0, 0]
-    # with bodies the wall's thin layer would set the scale: take the 99th percentile
-    top = float(np.percentile(np.abs(omega), 99) if run.scene.bodies else np.abs(omega).max())
-    im = ax.pcolormesh(gx, gy, omega, shading="auto", cmap="RdBu_r", vmin=-top, vmax=top)
-    for nodes in run.outlines():
-        ax.fill(*nodes.T, color="0.6", zorder=3)
-    fig.colorbar(im, ax=ax, label="vorticity")
-    ax.set_title(f"blob vorticity, t = {run.time:.4g}")
+    field_panel(ax, fig, xs, ys, omega, colour_limit(run, omega), outlines, contours=contours)
+    if streamlines:
+        ax.streamplot(*velocity_grid(run, window), color="k", linewidth=0.4, density=1.2,
+                      arrowsize=0.6)
+    step = xs[1] - xs[0]
+    ax.set_title(f"vorticity, t = {run.time:.4g} (pixel {step:.3g}, spacing "
+                 f"{run.scene.discretization.spacing:.3g})", fontsize=9)
     if run.solution is not None:
-        exact = run.solution.vorticity(grid, run.time).reshape(gx.shape)
-        ax = axes[0, 1]
+        exact = run.solution.vorticity(grid, run.time).reshape(omega.shape)
         err = (omega - exact) / np.abs(exact).max()
-        im = ax.pcolormesh(gx, gy, err, shading="auto", cmap="PuOr")
-        fig.colorbar(im, ax=ax, label="(blob - exact) / max|exact|")
-        ax.set_title("error against the analytic vorticity")
-    for ax in axes[0]:
-        ax.set_aspect("equal")
-        ax.set_xlabel("x")
-        ax.set_ylabel("y")
+        field_panel(axes[0, 1], fig, xs, ys, err, float(np.abs(err).max()) or 1.0, outlines,
+                    label="(blob - exact) / max|exact|", cmap="PuOr")
+        axes[0, 1].set_title("error against the analytic vorticity", fontsize=9)
     fig.tight_layout()
-    _save(fig, path)
+    _save(fig, path, dpi=_dpi(fig, axes[0, 0], len(xs)))
+
+
+def _dpi(fig, ax, pixels) -> float:
+    """The resolution at which the axes are at least `pixels` wide (110 at the least)."""
+    fig.canvas.draw()
+    width = ax.get_window_extent().width / fig.dpi
+    return float(np.clip(pixels / max(width, 1e-6), 110.0, 300.0))
+
+
+#: Streamlines are traced on a grid of at most this many points a side.
+STREAM_GRID = 160
+
+
+def velocity_grid(run, window):
+    """(xs, ys, u, v): the whole velocity of the last snapshot on a grid of at most
+    STREAM_GRID points a side over `window`: the blobs', the free stream and, with
+    bodies, the wall's sheet for those blobs at the snapshot's pose (the run's own
+    `Simulation.velocity`)."""
+    from .simulation import Simulation
+
+    lo, hi = window
+    step = float((hi - lo).max()) / (STREAM_GRID - 1)
+    xs = np.arange(lo[0], hi[0] + 0.5 * step, step)
+    ys = np.arange(lo[1], hi[1] + 0.5 * step, step)
+    gx, gy = np.meshgrid(xs, ys, indexing="xy")
+    sim = Simulation(run.scene)
+    vel = sim.velocity(np.column_stack((gx.ravel(), gy.ravel())), blobs=run.blobs, t=run.time)
+    return xs, ys, vel[:, 0].reshape(gx.shape), vel[:, 1].reshape(gx.shape)
 
 
 def history_figure(plt, run, rows, path):
@@ -356,22 +476,30 @@ def hover_figure(plt, run, rows, path):
     _save(fig, path)
 
 
-#: Frames of `vortexblob plot --movie` drawn from particle snapshots use this many grid
-#: points a side.
-MOVIE_GRID = 161
+#: The film's default frame rate and width in pixels (`plot --fps`, `plot --width`).
+MOVIE_FPS = 6
+MOVIE_WIDTH = 800
 
 
-def movie(out: Path, fps=6) -> list:
-    """vorticity.gif (and vorticity.mp4 where ffmpeg is found): one frame per snapshot,
-    from fields.pvd when the run wrote fields, else the blob field of each particle
-    snapshot on one window; one colour scale for every frame, the time in the title,
-    bodies drawn. From the stored files alone."""
-    from matplotlib import animation
+def ffmpeg() -> str | None:
+    """The ffmpeg binary the `movie` extra installs (imageio-ffmpeg), else one on the
+    path, else None."""
+    try:
+        import imageio_ffmpeg
 
+        return imageio_ffmpeg.get_ffmpeg_exe()
+    except (ImportError, RuntimeError):
+        import shutil
+
+        return shutil.which("ffmpeg")
+
+
+def _movie_frames(run, out):
+    """[(t, xs, ys, omega)]: from fields.pvd when the run wrote fields (each on the
+    largest frame's grid), else the blob field of each particle snapshot on one grid over
+    the union of the snapshots' frames, at the run's resolution up to the film's width."""
     from . import fields, io
 
-    out = Path(out)
-    run = StoredRun(out)
     frames = []
     if (out / "fields.pvd").exists():
         from scipy.interpolate import RegularGridInterpolator
@@ -386,35 +514,49 @@ def movie(out: Path, fps=6) -> list:
                 omega = RegularGridInterpolator((fy, fx), omega, bounds_error=False,
                                                 fill_value=0.0)((gy, gx))
             frames.append((t, xs, ys, omega))
-    else:
-        center, half = _field_window(run)
-        s = np.linspace(-half, half, MOVIE_GRID)
-        gx, gy = np.meshgrid(center[0] + s, center[1] + s, indexing="xy")
-        grid = np.column_stack((gx.ravel(), gy.ravel()))
-        for t, name in io.read_pvd(out / "particles.pvd"):
-            blobs = run._blobs(out / name)
-            omega = run.vorticity(grid, blobs) if len(blobs) else np.zeros(len(grid))
-            frames.append((t, center[0] + s, center[1] + s, omega.reshape(gx.shape)))
-    values = np.concatenate([np.abs(f[3]).ravel() for f in frames])
-    top = float(np.percentile(values, 99.5) if run.scene.bodies else values.max()) or 1.0
+        return frames
+    snapshots = [(t, run._blobs(out / name)) for t, name in io.read_pvd(out / "particles.pvd")]
+    windows = [field_window(run, b, run.outlines(t)) for t, b in snapshots if len(b)]
+    xs, ys = field_grid(run, _union(windows) if windows else field_window(run), MOVIE_WIDTH)
+    for t, blobs in snapshots:
+        frames.append((t, xs, ys, _vorticity_grid(run, xs, ys, blobs)[1]))
+    return frames
+
+
+def movie(out: Path, fps=MOVIE_FPS, width=MOVIE_WIDTH) -> list:
+    """vorticity.mp4 where ffmpeg is found (`ffmpeg`: the `movie` extra ships one), else
+    vorticity.gif: one frame per snapshot (`_movie_frames`), `width` pixels wide at `fps`
+    frames a second; one colour scale for every frame (`colour_limit` over all of them),
+    the time in the title, bodies drawn at each frame's pose. From the stored files
+    alone. Returns the file written."""
+    import logging
+
+    from matplotlib import animation
+
+    from .io import atomic_path
+
+    logging.getLogger("matplotlib.animation").setLevel(logging.WARNING)
+    out = Path(out)
+    run = StoredRun(out)
+    frames = _movie_frames(run, out)
+    top = colour_limit(run, np.concatenate([f[3].ravel() for f in frames]))
     plt = _pyplot()
-    written = []
     try:
-        fig, ax = plt.subplots(figsize=(6.4, 5.0))
         t0, xs, ys, omega = frames[0]
-        image = ax.pcolormesh(xs, ys, omega, shading="auto", cmap="RdBu_r", vmin=-top,
-                              vmax=top)
-        fig.colorbar(image, ax=ax, label="vorticity")
-        walls = [ax.fill(*nodes.T, color="0.6", zorder=3)[0] for nodes in run.outlines(t0)]
+        inches = _figure_size(xs, ys)
+        # whole, even pixel counts: the mp4 encoder's yuv420p needs both sides even
+        pixels = [2 * max(1, round(v)) for v in (width / 2, width * inches[1] / inches[0] / 2)]
+        dpi = 100.0
+        fig, ax = plt.subplots(figsize=(pixels[0] / dpi, pixels[1] / dpi), dpi=dpi)
+        image = field_panel(ax, fig, xs, ys, omega, top, run.outlines(t0))
+        walls = ax.patches[:]
         moving = (out / "bodies.pvd").exists()
-        ax.set_aspect("equal")
-        ax.set_xlabel("x")
-        ax.set_ylabel("y")
-        title = ax.set_title("")
+        title = ax.set_title("", fontsize=9)
+        fig.tight_layout()
 
         def draw(k):
-            t, xs, ys, omega = frames[k]
-            image.set_array(omega.ravel())
+            t, _, _, omega = frames[k]
+            image.set_array(omega)
             title.set_text(f"{run.scene.name}: vorticity, t = {t:.4g}")
             if moving:  # each body at its pose of the frame
                 for patch, nodes in zip(walls, run.outlines(t)):
@@ -422,15 +564,15 @@ def movie(out: Path, fps=6) -> list:
             return image, title, *walls
 
         clip = animation.FuncAnimation(fig, draw, frames=len(frames), blit=False)
-        from .io import atomic_path
-
-        with atomic_path(out / "vorticity.gif") as tmp:
-            clip.save(tmp, writer=animation.PillowWriter(fps=fps))
-        written.append("vorticity.gif")
-        if animation.FFMpegWriter.isAvailable():
-            with atomic_path(out / "vorticity.mp4") as tmp:
-                clip.save(tmp, writer=animation.FFMpegWriter(fps=fps))
-            written.append("vorticity.mp4")
+        binary = ffmpeg()
+        if binary is not None:
+            plt.rcParams["animation.ffmpeg_path"] = binary
+            name, writer = "vorticity.mp4", animation.FFMpegWriter(
+                fps=fps, codec="libx264", extra_args=["-pix_fmt", "yuv420p"])
+        else:
+            name, writer = "vorticity.gif", animation.PillowWriter(fps=fps)
+        with atomic_path(out / name) as tmp:
+            clip.save(tmp, writer=writer, dpi=dpi)
     finally:
         plt.close("all")
-    return written
+    return [name]

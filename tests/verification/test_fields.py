@@ -61,6 +61,21 @@ def test_stream_function_gives_the_velocity_at_second_order(lamb_oseen):
     assert mismatch[0] / mismatch[1] > 3.0
 
 
+def film_frames(out, printed) -> int:
+    """The frames of the film `plot --movie` says it wrote: vorticity.mp4 where ffmpeg
+    is found, else vorticity.gif (never both)."""
+    films = sorted(p.name for p in out.glob("vorticity.*") if p.suffix in (".mp4", ".gif"))
+    assert len(films) == 1 and films[0] in printed
+    if films[0].endswith(".gif"):
+        from PIL import Image
+
+        with Image.open(out / films[0]) as gif:
+            return gif.n_frames
+    import imageio_ffmpeg
+
+    return imageio_ffmpeg.count_frames_and_secs(str(out / films[0]))[0]
+
+
 def test_bodies_are_masked_written_and_filmed(tmp_path):
     out = run(tmp_path, "cylinder_re550", "time.end=0.1", "time.dt=0.02",
               "discretization.spacing=0.04", "flow.viscosity=0.02", "output.every=1",
@@ -74,17 +89,11 @@ def test_bodies_are_masked_written_and_filmed(tmp_path):
     assert np.allclose(np.hypot(*points.T), 1.0)
     result = vortexblob("plot", out, "--movie")
     assert result.returncode == 0, result.stderr
-    from PIL import Image
-
-    with Image.open(out / "vorticity.gif") as gif:
-        assert gif.n_frames == len(io.read_pvd(out / "fields.pvd")) == 6
+    assert film_frames(out, result.stdout) == len(io.read_pvd(out / "fields.pvd")) == 6
 
 
 def test_movie_from_particle_snapshots_alone(tmp_path):
     out = run(tmp_path, "corotating_pair", "time.end=0.5")
     result = vortexblob("plot", out, "--movie")
     assert result.returncode == 0, result.stderr
-    from PIL import Image
-
-    with Image.open(out / "vorticity.gif") as gif:
-        assert gif.n_frames == len(io.read_pvd(out / "particles.pvd"))
+    assert film_frames(out, result.stdout) == len(io.read_pvd(out / "particles.pvd"))
