@@ -106,7 +106,10 @@ def cmd_plot(args):
                if not (out / name).is_file()]
     if missing:
         raise InputError(f"{out}: not a run folder (no {', '.join(missing)})")
-    written = plotting.run_figures(out, contours=args.contours, streamlines=args.streamlines)
+    from .simulation import snapshot_velocity
+
+    written = plotting.run_figures(out, contours=args.contours,
+                                   streamlines=snapshot_velocity if args.streamlines else None)
     if args.movie:
         written += plotting.movie(out, fps=args.fps, width=args.width)
     print(f"wrote {', '.join(written)} in {out}")

@@ -84,8 +84,9 @@ class StoredRun:
                           cutoff=self.scene.discretization.cutoff)[0]
 
 
-def run_figures(out: Path, contours=False, streamlines=False):
-    """vorticity.png (with contour lines and streamlines if asked: `vorticity_figure`),
+def run_figures(out: Path, contours=False, streamlines=None):
+    """vorticity.png (with contour lines, and streamlines of the velocity(run, points)
+    `streamlines`, if asked: `vorticity_figure`),
     history.png and, for axisymmetric scenes, profile.png, and for scenes with a theory
     trajectories.png, drawn from the files of the run folder `out` alone."""
     out = Path(out)
@@ -211,11 +212,11 @@ def field_panel(ax, fig, xs, ys, omega, top, outlines, label="vorticity", cmap="
     return image
 
 
-def vorticity_figure(plt, run, path, contours=False, streamlines=False):
+def vorticity_figure(plt, run, path, contours=False, streamlines=None):
     """The last snapshot's vorticity at the run's resolution (`field_grid`), framed on
     where it is, bodies at their pose; beside it the error against the analytic vorticity
     where the scene has one; `contours` adds contour lines of the vorticity, `streamlines`
-    the streamlines of the whole velocity (`velocity_grid`)."""
+    (None, or velocity(run, points)) the streamlines of that velocity (`velocity_grid`)."""
     outlines = run.outlines()
     window = field_window(run, outlines=outlines)
     xs, ys = field_grid(run, window)
@@ -225,7 +226,7 @@ def vorticity_figure(plt, run, path, contours=False, streamlines=False):
     ax = axes[0, 0]
     field_panel(ax, fig, xs, ys, omega, colour_limit(run, omega), outlines, contours=contours)
     if streamlines:
-        ax.streamplot(*velocity_grid(run, window), color="k", linewidth=0.4, density=1.2,
+        ax.streamplot(*velocity_grid(run, window, streamlines), color="k", linewidth=0.4, density=1.2,
                       arrowsize=0.6)
     step = xs[1] - xs[0]
     ax.set_title(f"vorticity, t = {run.time:.4g} (pixel {step:.3g}, spacing "
@@ -251,20 +252,16 @@ def _dpi(fig, ax, pixels) -> float:
 STREAM_GRID = 160
 
 
-def velocity_grid(run, window):
-    """(xs, ys, u, v): the whole velocity of the last snapshot on a grid of at most
-    STREAM_GRID points a side over `window`: the blobs', the free stream and, with
-    bodies, the wall's sheet for those blobs at the snapshot's pose (the run's own
-    `Simulation.velocity`)."""
-    from .simulation import Simulation
-
+def velocity_grid(run, window, velocity):
+    """(xs, ys, u, v): `velocity(run, points)` (the whole velocity of the run's last
+    snapshot: `simulation.snapshot_velocity`) on a grid of at most STREAM_GRID points a
+    side over `window`."""
     lo, hi = window
     step = float((hi - lo).max()) / (STREAM_GRID - 1)
     xs = np.arange(lo[0], hi[0] + 0.5 * step, step)
     ys = np.arange(lo[1], hi[1] + 0.5 * step, step)
     gx, gy = np.meshgrid(xs, ys, indexing="xy")
-    sim = Simulation(run.scene)
-    vel = sim.velocity(np.column_stack((gx.ravel(), gy.ravel())), blobs=run.blobs, t=run.time)
+    vel = velocity(run, np.column_stack((gx.ravel(), gy.ravel())))
     return xs, ys, vel[:, 0].reshape(gx.shape), vel[:, 1].reshape(gx.shape)
 
 

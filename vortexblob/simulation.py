@@ -346,3 +346,10 @@ def _progress(total, done, enabled):
     from tqdm import tqdm
 
     return tqdm(total=total, initial=done, disable=not enabled, unit="step", leave=False)
+
+
+def snapshot_velocity(run, points):
+    """The whole velocity at `points` of a stored run's last snapshot (`run`: a
+    `plotting.StoredRun`): its blobs', the free stream and, with bodies, the walls' sheet
+    for those blobs at the snapshot's pose (`Simulation.velocity` of its scene)."""
+    return Simulation(run.scene).velocity(points, blobs=run.blobs, t=run.time)

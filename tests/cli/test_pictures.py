@@ -75,3 +75,22 @@ def test_contours_and_streamlines_are_drawn_on_request(pair):
     assert cli.main(["plot", str(pair), "--contours", "--streamlines"]) == 0
     assert (pair / "vorticity.png").stat().st_size > 0
     assert cli.main(["plot", str(pair), "--movie", "--fps", "0"]) == 2
+
+
+def test_the_streamlines_velocity_has_the_walls_sheet(tmp_path):
+    """The velocity `plot --streamlines` traces is the run's whole one: half a spacing off
+    the cylinder's wall (h = 0.04) its normal part is below 5 % of the stream's speed
+    (0.024 measured; the free stream and the blobs alone, without the walls' sheet, cross
+    the wall at up to the full speed, cos(theta))."""
+    from vortexblob.simulation import snapshot_velocity
+
+    out = tmp_path / "cyl"
+    assert cli.main(["run", str(CASES / "cylinder_re550.toml"), "--out", str(out), "--quiet",
+                     "--set", "time.end=0.1", "--set", "time.dt=0.02",
+                     "--set", "discretization.spacing=0.04", "--set", "output.every=1"]) == 0
+    run = plotting.StoredRun(out)
+    theta = np.linspace(0.0, 2 * np.pi, 64, endpoint=False)
+    normal = np.column_stack((np.cos(theta), np.sin(theta)))
+    u = snapshot_velocity(run, 1.02 * normal)
+    assert np.abs((u * normal).sum(axis=1)).max() < 0.05
+    assert cli.main(["plot", str(out), "--streamlines"]) == 0
