@@ -226,8 +226,8 @@ def vorticity_figure(plt, run, path, contours=False, streamlines=None):
     ax = axes[0, 0]
     field_panel(ax, fig, xs, ys, omega, colour_limit(run, omega), outlines, contours=contours)
     if streamlines:
-        ax.streamplot(*velocity_grid(run, window, streamlines), color="k", linewidth=0.4, density=1.2,
-                      arrowsize=0.6)
+        ax.streamplot(*velocity_grid(run, window, streamlines), color="k", linewidth=0.4,
+                      density=1.2, arrowsize=0.6)
     step = xs[1] - xs[0]
     ax.set_title(f"vorticity, t = {run.time:.4g} (pixel {step:.3g}, spacing "
                  f"{run.scene.discretization.spacing:.3g})", fontsize=9)
