@@ -156,11 +156,15 @@ def field_grid(run, window, pixels=FIELD_PIXELS):
     lo, hi = window
     extent = float((hi - lo).max())
     h = run.scene.discretization.spacing
-    step = max(h, extent / pixels, 0.0) if extent > 0 else h
-    step = min(step, extent / (FIELD_MIN_PIXELS - 1)) if extent > 0 else step
-    xs = np.arange(lo[0], hi[0] + 0.5 * step, step)
-    ys = np.arange(lo[1], hi[1] + 0.5 * step, step)
-    return xs, ys
+    step = min(max(h, extent / pixels), extent / (FIELD_MIN_PIXELS - 1)) if extent > 0 else h
+    return _axes(window, step)
+
+
+def _axes(window, step):
+    """(xs, ys) at `step` from the window's lower-left corner to its upper-right one."""
+    lo, hi = window
+    return (np.arange(lo[0], hi[0] + 0.5 * step, step),
+            np.arange(lo[1], hi[1] + 0.5 * step, step))
 
 
 def _vorticity_grid(run, xs, ys, blobs=None):
@@ -257,9 +261,7 @@ def velocity_grid(run, window, velocity):
     snapshot: `simulation.snapshot_velocity`) on a grid of at most STREAM_GRID points a
     side over `window`."""
     lo, hi = window
-    step = float((hi - lo).max()) / (STREAM_GRID - 1)
-    xs = np.arange(lo[0], hi[0] + 0.5 * step, step)
-    ys = np.arange(lo[1], hi[1] + 0.5 * step, step)
+    xs, ys = _axes(window, float((hi - lo).max()) / (STREAM_GRID - 1))
     gx, gy = np.meshgrid(xs, ys, indexing="xy")
     vel = velocity(run, np.column_stack((gx.ravel(), gy.ravel())))
     return xs, ys, vel[:, 0].reshape(gx.shape), vel[:, 1].reshape(gx.shape)
