@@ -6,6 +6,7 @@ every table and every number in their prose.
     python -m verification --render        # rewrite the page from stored facts
     python -m verification --page bodies --render      # docs/bodies.md from its facts
     python -m verification --page bodies --only early_drag
+    python -m verification --page bodies --only re100 --groups main,budget
     python -m verification --stale         # the sections whose code changed since their facts
     python -m verification --quick --out /tmp/page.md   # a smoke run
 
@@ -166,6 +167,8 @@ def main(argv=None):
     parser.add_argument("--page", choices=sorted(PAGES), default=None,
                         help="the page (default verification; with --stale, both)")
     parser.add_argument("--only", help="comma-separated sections to measure")
+    parser.add_argument("--groups", help="comma-separated groups of the one section --only "
+                        "names to measure (the others keep their facts)")
     parser.add_argument("--render", action="store_true", help="measure nothing")
     parser.add_argument("--stale", action="store_true",
                         help="list the sections whose code changed since their facts")
@@ -186,6 +189,17 @@ def main(argv=None):
     if unknown:
         parser.error(f"--only: unknown section(s) {', '.join(unknown)}; "
                      f"known: {', '.join(names)}")
+    groups = args.groups.split(",") if args.groups else None
+    if groups and len(chosen) != 1:
+        parser.error("--groups: name one section with --only")
+    if groups:
+        section = declared[chosen[0]]
+        if "groups" not in pagekit.inspect.signature(section.measure).parameters:
+            parser.error(f"--groups: section {section.name} measures all its groups at once")
+        unknown = sorted(set(groups) - set(section.groups))
+        if unknown:
+            parser.error(f"--groups: unknown group(s) {', '.join(unknown)} of {section.name}; "
+                         f"known: {', '.join(section.groups)}")
     facts.mkdir(parents=True, exist_ok=True)
     failed = []
     for name in chosen:
@@ -193,7 +207,8 @@ def main(argv=None):
         path = facts / f"{name}.json"
         try:
             stored = pagekit.measured(declared[name], args.quick,
-                                      json.loads(path.read_text()) if path.exists() else None)
+                                      json.loads(path.read_text()) if path.exists() else None,
+                                      groups)
         except Exception:  # the other sections are still measured; this one keeps its facts
             traceback.print_exc()
             failed.append(name)

@@ -18,6 +18,7 @@ measurement keeps them as stored.
 
 from __future__ import annotations
 
+import inspect
 import json
 import logging
 import math
@@ -98,13 +99,23 @@ def load(package) -> list[Section]:
                   key=lambda s: s.order)
 
 
-def measured(section, quick, stored=None) -> dict:
+def measured(section, quick, stored=None, groups=None) -> dict:
     """What a measurement of `section` stores: its facts with the machine, date, commit
     and seconds; for a section of groups, one entry per group, the `records` kept from
-    `stored` (the facts stored before)."""
+    `stored` (the facts stored before). `groups` (names) measures only those groups of a
+    section whose `measure` takes them (`measure(quick, groups)`), and keeps every other
+    group from `stored` as it was, with the commit and cost it names."""
+    if groups is not None:
+        if not section.groups or "groups" not in inspect.signature(section.measure).parameters:
+            raise ValueError(f"{section.name}: its measure() takes no groups; measure the "
+                             "whole section")
+        unknown = sorted(set(groups) - set(section.groups))
+        if unknown:
+            raise ValueError(f"{section.name}: unknown group(s) {', '.join(unknown)}; known: "
+                             f"{', '.join(section.groups)}")
     info = machine()
     t0 = time.perf_counter()
-    facts = section.measure(quick)
+    facts = section.measure(quick) if groups is None else section.measure(quick, groups=groups)
     info["seconds"] = round(time.perf_counter() - t0, 1)
     info["quick"] = quick
     if not section.groups:
@@ -113,13 +124,13 @@ def measured(section, quick, stored=None) -> dict:
     if unknown:
         raise ValueError(f"{section.name}: measure() returned undeclared groups {unknown}")
     before = (stored or {}).get("groups", {})
-    groups = {}
+    out = {}
     for name in section.groups:
         if name in facts:
-            groups[name] = {"machine": info, "facts": facts[name]}
-        elif name in section.records and name in before:
-            groups[name] = before[name]
-    return {"groups": groups}
+            out[name] = {"machine": info, "facts": facts[name]}
+        elif (name in section.records or groups is not None) and name in before:
+            out[name] = before[name]
+    return {"groups": out}
 
 
 def facts_of(stored) -> dict:

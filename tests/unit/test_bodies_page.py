@@ -77,6 +77,28 @@ def test_a_new_measurement_keeps_the_records_and_drops_the_rest():
     assert after["a"]["machine"]["quick"] is True
 
 
+def test_a_measurement_of_some_groups_keeps_every_other_group_as_stored():
+    calls = []
+
+    def measure(quick, groups=None):
+        calls.append(groups)
+        return {name: {"v": 2} for name in groups}
+
+    section = pagekit.Section("x", "X", 0, measure, str, groups={"a": "", "b": "", "c": ""},
+                              records=("b",))
+    before = {"groups": {name: {"machine": {"commit": "old"}, "facts": {"v": 1}}
+                         for name in "abc"}}
+    after = pagekit.measured(section, True, before, groups=["c"])["groups"]
+    assert calls == [["c"]]
+    assert after["c"]["facts"] == {"v": 2} and after["c"]["machine"]["commit"] != "old"
+    assert after["a"] == before["groups"]["a"] and after["b"] == before["groups"]["b"]
+    with pytest.raises(ValueError, match="unknown group"):
+        pagekit.measured(section, True, before, groups=["d"])
+    whole = pagekit.Section("y", "Y", 0, lambda quick: {}, str, groups={"a": ""})
+    with pytest.raises(ValueError, match="takes no groups"):
+        pagekit.measured(whole, True, before, groups=["a"])
+
+
 def git(root, *args):
     return subprocess.run(["git", "-c", "user.name=t", "-c", "user.email=t@t", *args],
                           cwd=root, check=True, capture_output=True, text=True).stdout.strip()

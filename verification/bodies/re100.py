@@ -7,6 +7,7 @@ cylinder_shedding`, `cylinder_continue`, `cylinder_force_budget`).
     python -m verification.bodies.re100
 """
 
+import shutil
 import sys
 import tempfile
 from pathlib import Path
@@ -17,8 +18,10 @@ from verification import bodykit, pagekit
 from verification.bodykit import at, ceil_half_percent, change, commit, n, pc, spc
 
 GROUPS = {
+    "main": "the case to T = 170",
     "images": "the case with the wall images to T = 133.15",
-    "main": "the case to T = 170", "h035": "its continuation at h = 0.035",
+    "before_images": "the case without the wall images to T = 170",
+    "h035": "its continuation at h = 0.035",
     "h025": "the continuation at h = 0.025", "cut24": "the continuation cut 24 behind",
     "dt025": "the continuation at half the step", "budget": "the force budget at T = 170",
     "budget_h025": "the force budget at h = 0.025", "qu2013": "the drags of bounded domains",
@@ -138,33 +141,72 @@ def fits(h025, main) -> dict:
             "images": reynolds(main), "images_values": [main["strouhal"], main["cl_rms"]]}
 
 
-def kept(tmp: Path) -> dict:
-    """The case as shipped to T = 170 and its continuations."""
+#: T from which the impulse and the wall drag are compared, past the start's transient.
+SETTLED_T = 20.0
+#: The figure of the case's forces on the page, `vortexblob run`'s forces.png of the run.
+FIGURE = pagekit.ROOT / "docs" / "figures" / "cylinder_re100_forces.png"
+
+
+def agreement(run_dir, window) -> dict:
+    """How the impulse drag cd follows the wall's cd_wall = cd_pressure + cd_friction:
+    their difference (mean, least, largest) from T = SETTLED_T on and over the periodic
+    `window`, and the largest change of each from one step to the next after T = 1, with
+    its T (a jump of the impulse force, such as a far wake's node counted as the body's,
+    stands out against the wall's)."""
+    f = bodykit.forces(run_dir)
+    t, cd, wall = f["t"], f["cd"], f["cd_wall"]
+    out = {}
+    for name, keep in (("settled", t >= SETTLED_T - 1e-9),
+                       ("window", (t >= window[0]) & (t <= window[1]))):
+        gap = cd[keep] - wall[keep]
+        out[name] = [float(gap.mean()), float(gap.min()), float(gap.max())]
+    late = np.flatnonzero(t > 1.0)[:-1]
+    for name, column in (("step_cd", cd), ("step_wall", wall)):
+        k = late[np.argmax(np.abs(column[late + 1] - column[late]))]
+        out[name] = [float(abs(column[k + 1] - column[k])), float(t[k + 1])]
+    return out
+
+
+def kept(tmp: Path, want) -> dict:
+    """The case as shipped to T = 170 and its continuations (the groups `want` accepts;
+    a continuation runs the case it starts from)."""
     from verification.bodies.early_drag import deviations
 
+    out = {}
     main = bodykit.run("cylinder_re100", {}, tmp / "main")
-    out = {"main": {**shedding(main, 4, 100.0), **case(main), "images": True,
-                    "friction": "fit",
-                    "last_period": shedding(main, 1, 150.0),
-                    "early_550": abs(deviations(550.0)["largest"]["impulse"][0])}}
-    out["budget"] = budget(main, 244)
-    h035 = bodykit.resume(main, tmp / "h035", {"time.end": 194.0, "discretization.spacing": 0.035,
-                                               "time.dt": 0.03})
-    out["h035"] = shedding(h035, 1, 172.0, **{"from": "h = 0.05 at T = 170"})
-    h025 = bodykit.resume(h035, tmp / "h025", {"time.end": 220.0, "discretization.spacing": 0.025,
-                                               "time.dt": 0.025})
-    out["h025"] = shedding(h025, 1, 200.0, rotation=case(h025)["rotation"],
-                           **{"from": "h = 0.035 at T = 194"})
-    budget_h025 = budget(h025, 4)
-    out["budget_h025"] = {k: budget_h025[k] for k in ("steps", "T", "viscous", "cross",
-                                                      "friction", "pressure")}
-    cut24 = bodykit.resume(main, tmp / "cut24", {"time.end": 206.0, "flow.wake_length": 24.0})
-    two = shedding(cut24, 2, 176.0)
-    out["cut24"] = shedding(cut24, 1, 184.0, two_start=176.0, two_spread=two["swing_spread"])
-    dt025 = bodykit.resume(main, tmp / "dt025", {"time.end": 192.0, "time.dt": 0.025})
-    out["dt025"] = shedding(dt025, 1, 176.0)
-    out["fits"] = fits(out["h025"], out["main"])
-    return out
+    if want("main"):
+        m = {**shedding(main, 4, 100.0), **case(main), "images": True, "friction": "fit",
+             "last_period": shedding(main, 1, 150.0),
+             "early_550": abs(deviations(550.0)["largest"]["impulse"][0])}
+        out["main"] = {**m, "agreement": agreement(main, m["window"])}
+        if FIGURE.parent.is_dir():
+            shutil.copyfile(main / "forces.png", FIGURE)
+    if want("budget"):
+        out["budget"] = budget(main, 244)
+    if want("h035") or want("h025") or want("budget_h025") or want("fits"):
+        h035 = bodykit.resume(main, tmp / "h035", {"time.end": 194.0,
+                                                   "discretization.spacing": 0.035,
+                                                   "time.dt": 0.03})
+        out["h035"] = shedding(h035, 1, 172.0, **{"from": "h = 0.05 at T = 170"})
+        h025 = bodykit.resume(h035, tmp / "h025", {"time.end": 220.0,
+                                                   "discretization.spacing": 0.025,
+                                                   "time.dt": 0.025})
+        out["h025"] = shedding(h025, 1, 200.0, rotation=case(h025)["rotation"],
+                               **{"from": "h = 0.035 at T = 194"})
+        budget_h025 = budget(h025, 4)
+        out["budget_h025"] = {k: budget_h025[k] for k in ("steps", "T", "viscous", "cross",
+                                                          "friction", "pressure")}
+        out["fits"] = fits(out["h025"], shedding(main, 4, 100.0))
+    if want("cut24"):
+        cut24 = bodykit.resume(main, tmp / "cut24", {"time.end": 206.0,
+                                                     "flow.wake_length": 24.0})
+        two = shedding(cut24, 2, 176.0)
+        out["cut24"] = shedding(cut24, 1, 184.0, two_start=176.0,
+                                two_spread=two["swing_spread"])
+    if want("dt025"):
+        dt025 = bodykit.resume(main, tmp / "dt025", {"time.end": 192.0, "time.dt": 0.025})
+        out["dt025"] = shedding(dt025, 1, 176.0)
+    return {k: v for k, v in out.items() if want(k)}
 
 
 def dropped(tmp: Path) -> dict:
@@ -201,9 +243,21 @@ def dropped(tmp: Path) -> dict:
     return out
 
 
-def measure(quick):
+def measure(quick, groups=None):
+    """The section's runs; `groups` (names), only those the named groups need."""
+    def want(name):
+        return groups is None or name in groups
+
     with tempfile.TemporaryDirectory() as tmp:
-        return {**kept(Path(tmp)), **dropped(Path(tmp))}
+        out = kept(Path(tmp), want) if any(want(g) for g in KEPT) else {}
+        if any(want(g) for g in DROPPED):
+            out.update({k: v for k, v in dropped(Path(tmp)).items() if want(k)})
+        return out
+
+
+#: The groups that `kept` and `dropped` measure.
+KEPT = ("main", "budget", "h035", "h025", "budget_h025", "fits", "cut24", "dt025")
+DROPPED = ("dropped", "dropped_fine", "dropped_h05", "dropped_cut24")
 
 
 def reached(cd) -> str:
@@ -320,11 +374,53 @@ def continued_table(e, h, k) -> str:
                           "wall s"], rows)
 
 
+def deviation(span) -> str:
+    """[least, largest] relative deviation as 'X to Y % below' (or above, or 'from .. to ..
+    of')."""
+    lo, hi = span
+    if hi < 0:
+        return f"{-100 * hi:.1f} to {pc(-lo, 1)} below"
+    if lo > 0:
+        return f"{100 * lo:.1f} to {pc(hi, 1)} above"
+    return f"from {spc(lo, 1)} to {spc(hi, 1)} of"
+
+
+def shipped(m, group, before) -> str:
+    """The case as shipped: its table, how its impulse force follows the wall's, the
+    figure."""
+    a = m["agreement"]
+    gap = "{:+.4f} (from {:+.4f} to {:+.4f})".format
+    b = before["facts"]
+    return f"""The case as shipped (with the wall images and the wall fit), {at(group)}:
+
+{main_table(m)}
+
+How the two estimates of the drag follow each other (the figure below is this run's
+`forces.png`): from T = {SETTLED_T:g} on, the impulse drag lies {gap(*a['settled'])}
+from the wall's pressure and shear, and over the periodic window {gap(*a['window'])}; the
+largest change from one step to the next after T = 1 is {a['step_cd'][0]:.4f} in the impulse drag (at
+T = {a['step_cd'][1]:.2f}) and {a['step_wall'][0]:.4f} in the wall's (at T = {a['step_wall'][1]:.2f}). The figure this page showed
+before came from the run without the wall images below, started at commit
+{b['resumed']['started']} and resumed at T = {b['resumed']['T']:g} {at(before)}: before the resume its impulse force
+counted the force Gamma z x (U - u) on the far wake's nodes, which move with the free
+stream and not with the flow, as the body's, so that its impulse drag swung between about
+0.9 and 1.65 from T = 35 to 60 (read off that figure), while the vortices shed then
+crossed the cut, and jumped where the code changed at the resume. Since {commit(before).removeprefix('commit ')} the far wake's impulse moves on with the velocity at its
+nodes, as if they moved with the flow, and that force is not the body's. This run's early
+impulse drag lies {deviation(m['early'])} the Collins-Dennis series at T = 0.2 to 0.45
+(at the Re = 550 case's spacing rule the deviation is at most {pc(m['early_550'], 1)}).
+
+![Re = 100 forces](figures/cylinder_re100_forces.png)
+
+"""
+
+
 def render(f):
     def facts(name):
         return f[name]["facts"] if name in f else None
 
-    m, i, b, c = facts("main"), facts("images"), facts("h035"), facts("h025")
+    new, m = facts("main"), facts("before_images")
+    i, b, c = facts("images"), facts("h035"), facts("h025")
     x, s, u, v = facts("cut24"), facts("dt025"), facts("budget"), facts("budget_h025")
     q, fit, w = facts("qu2013"), facts("fits"), facts("dropped_bitwise")
     d, e, h, k = facts("dropped"), facts("dropped_fine"), facts("dropped_h05"), facts("dropped_cut24")
@@ -352,8 +448,10 @@ D / (4 sqrt(Re)), coarser than the D / (10 sqrt(Re)) of the other cylinder cases
 the run to about an hour.
 
 """
+    if new is not None:
+        text += shipped(new, f["main"], f["before_images"])
     if i is not None:
-        text += f"""With the wall images and the wall fit (the same command {at(f['images'])}, before
+        text += f"""An earlier run with the wall images and the wall fit (the same command {at(f['images'])}, before
 b25cb63's vertex rule; stopped by SIGTERM at T = {i['stopped']:g}, read with `vortexblob tool
 cylinder_shedding runs/cylinder_re100 --start {i['start']:g} --periods {i['periods']}`): periodic over
 T = {i['window'][0]:.1f} to {i['window'][1]:.1f} (the two swings within {pc(i['swing_spread'], 1)}), St {i['strouhal']:.4f}, mean C_D {i['cd_mean']:.4f} from the
@@ -369,12 +467,17 @@ Re = 20 recirculation length on Fornberg's, are not what holds the Re = 100 drag
 runs at finer spacings (the table below) were made before the images.
 
 """
+    text += """The case before the wall images (`diffusion.wall_images` did not exist, and the wall's
+friction was the Shepard estimate), from whose T = 170 checkpoint the continuations of
+this section start:
+
+"""
     if m.get("resumed"):
         text += f"""The run below was started at commit {m['resumed']['started']} and resumed from its checkpoint at T = {m['resumed']['T']:g}
-(`--resume`) {at(f['main'])}, which changed only how the far wake's impulse moves on
+(`--resume`) {at(f['before_images'])}, which changed only how the far wake's impulse moves on
 (the flow is the same at both): before T = {m['resumed']['T']:g} its impulse force (cd, cl) carries the
-force Gamma z x (U - u) of the far wake's nodes (the lift swings to +-0.8 there in the
-figure); the wall's drag and everything after T = {m['resumed']['T']:g} are what {commit(f['main']).removeprefix('commit ')} gives.
+force Gamma z x (U - u) of the far wake's nodes; the wall's drag and everything after
+T = {m['resumed']['T']:g} are what {commit(f['before_images']).removeprefix('commit ')} gives.
 
 """
     text += main_table(m) + "\n\n"
@@ -480,8 +583,6 @@ swing moved by {spc(change(c['cl_swing'], b['cl_swing']), 1).replace('+', '')} f
 the step and the wake cut's distance (12 or 24 behind) did not move the lift swing by
 more than {ceil_half_percent(max(abs(change(s['cl_swing'], last['cl_swing'])), abs(change(x['cl_swing'], last['cl_swing'])))):g} %.
 
-![Re = 100 forces](figures/cylinder_re100_forces.png)
-
 """
     text += "#### Before the far wake (`far_wake = \"dropped\"`, the code before commit 0d0df2a)\n\n"
     text += f"""These runs were made before the far wake existed; `flow.far_wake = "dropped"` takes the
@@ -543,7 +644,8 @@ ran with one numba thread, the two side by side on the 2 cores. Read with
 
 pagekit.section("re100", "Re = 100, periodic shedding (`cases/cylinder_re100.toml`: h = 0.05, "
                 "dt = 0.05, wake cut 12 behind the cylinder, far wake kept)", 80, measure,
-                render, level=3, groups=GROUPS, records=("qu2013", "dropped_bitwise"),
+                render, level=3, groups=GROUPS,
+                records=("qu2013", "dropped_bitwise", "images", "before_images"),
                 cost_s=40000)
 
 
