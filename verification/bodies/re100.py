@@ -535,7 +535,7 @@ blobs, {n(s['wall_s'])} s ({s['s_a_step']:.1f} s a step).
              "blobs by the far wake, the far wake's impulse moved by the blobs) nearly cancel "
              f"({u['pair_net']:+.4f} net)")
     text += f"""Where the two estimates part: `vortexblob tool cylinder_force_budget runs/cylinder_re100
---steps {u['steps']}` continues the h = 0.05 run from its T = 170 checkpoint for one period
+--steps {u['steps']}` continues the case as shipped from its T = 170 checkpoint for one period
 (T = {u['T'][0]:.2f} to {u['T'][1]:.2f}, {at(f['budget'])}) and splits the impulse drag by the stages of the step that move
 sum Omega y (mean contributions to C_D; the stages sum to the forces.csv drag exactly):
 
@@ -544,10 +544,11 @@ sum Omega y (mean contributions to C_D; the stages sum to the forces.csv drag ex
 The wall's pressure drag is the sheet's moment at the wall, -sum y gamma L / dt, and the
 emission exceeds it by the sheet's spread into the fluid over the step ({spread:+.4f}): the two
 estimates share the pressure drag and part in the viscous terms, {viscous:.4f} from the spread and
-pse ({viscous + u['cross']:.4f} with the cross term) against the wall friction's {u['friction']:.4f}{pairs}. At h = 0.025 (`vortexblob tool cylinder_force_budget
+pse ({viscous + u['cross']:.4f} with the cross term) against the wall friction's {u['friction']:.4f}{pairs}. At h = 0.025 (the continuation without the wall images, `vortexblob tool cylinder_force_budget
 runs/re100_h025 --steps {v['steps']}`, T = {v['T'][0]:.2f} to {v['T'][1]:.3f}, {'four' if v['steps'] == 4 else v['steps']} steps only, {at(f['budget_h025'])}) the viscous parts are
 {v['viscous']:.4f} ({v['viscous'] + v['cross']:.4f} with the cross term) against {v['friction']:.4f}, the pressure drag {v['pressure']:.4f}. Over the
-windows of the table above (`vortexblob tool cylinder_shedding RUN --start S --periods P`,
+windows of the spacing table above, the runs without the wall images (`vortexblob tool
+cylinder_shedding RUN --start S --periods P`,
 which prints the means of forces.csv's `cd_pressure` and `cd_friction` and the lift's RMS),
 the mean pressure drag is {m['cd_pressure_mean']:.4f} at h = 0.05 and {c['cd_pressure_mean']:.4f} at h = 0.025, the mean friction
 drag {m['cd_friction_mean']:.4f} and {c['cd_friction_mean']:.4f}, the lift's RMS {m['cl_rms']:.4f} and {c['cl_rms']:.4f}. Whichever of the two estimates is
