@@ -193,13 +193,10 @@ def main(argv=None):
     if groups and len(chosen) != 1:
         parser.error("--groups: name one section with --only")
     if groups:
-        section = declared[chosen[0]]
-        if "groups" not in pagekit.inspect.signature(section.measure).parameters:
-            parser.error(f"--groups: section {section.name} measures all its groups at once")
-        unknown = sorted(set(groups) - set(section.groups))
-        if unknown:
-            parser.error(f"--groups: unknown group(s) {', '.join(unknown)} of {section.name}; "
-                         f"known: {', '.join(section.groups)}")
+        try:
+            pagekit.check_groups(declared[chosen[0]], groups)
+        except ValueError as error:
+            parser.error(f"--groups: {error}")
     facts.mkdir(parents=True, exist_ok=True)
     failed = []
     for name in chosen:

@@ -99,6 +99,17 @@ def load(package) -> list[Section]:
                   key=lambda s: s.order)
 
 
+def check_groups(section, groups):
+    """ValueError unless `section` measures named groups and knows each of `groups`."""
+    if not section.groups or "groups" not in inspect.signature(section.measure).parameters:
+        raise ValueError(f"{section.name}: its measure() takes no groups; measure the "
+                         "whole section")
+    unknown = sorted(set(groups) - set(section.groups))
+    if unknown:
+        raise ValueError(f"{section.name}: unknown group(s) {', '.join(unknown)}; known: "
+                         f"{', '.join(section.groups)}")
+
+
 def measured(section, quick, stored=None, groups=None) -> dict:
     """What a measurement of `section` stores: its facts with the machine, date, commit
     and seconds; for a section of groups, one entry per group, the `records` kept from
@@ -106,13 +117,7 @@ def measured(section, quick, stored=None, groups=None) -> dict:
     section whose `measure` takes them (`measure(quick, groups)`), and keeps every other
     group from `stored` as it was, with the commit and cost it names."""
     if groups is not None:
-        if not section.groups or "groups" not in inspect.signature(section.measure).parameters:
-            raise ValueError(f"{section.name}: its measure() takes no groups; measure the "
-                             "whole section")
-        unknown = sorted(set(groups) - set(section.groups))
-        if unknown:
-            raise ValueError(f"{section.name}: unknown group(s) {', '.join(unknown)}; known: "
-                             f"{', '.join(section.groups)}")
+        check_groups(section, groups)
     info = machine()
     t0 = time.perf_counter()
     facts = section.measure(quick) if groups is None else section.measure(quick, groups=groups)

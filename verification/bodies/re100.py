@@ -174,8 +174,9 @@ def kept(tmp: Path, want) -> dict:
 
     out = {}
     main = bodykit.run("cylinder_re100", {}, tmp / "main")
+    window = shedding(main, 4, 100.0)
     if want("main"):
-        m = {**shedding(main, 4, 100.0), **case(main), "images": True, "friction": "fit",
+        m = {**window, **case(main), "images": True, "friction": "fit",
              "last_period": shedding(main, 1, 150.0),
              "early_550": abs(deviations(550.0)["largest"]["impulse"][0])}
         out["main"] = {**m, "agreement": agreement(main, m["window"])}
@@ -196,7 +197,7 @@ def kept(tmp: Path, want) -> dict:
         budget_h025 = budget(h025, 4)
         out["budget_h025"] = {k: budget_h025[k] for k in ("steps", "T", "viscous", "cross",
                                                           "friction", "pressure")}
-        out["fits"] = fits(out["h025"], shedding(main, 4, 100.0))
+        out["fits"] = fits(out["h025"], window)
     if want("cut24"):
         cut24 = bodykit.resume(main, tmp / "cut24", {"time.end": 206.0,
                                                      "flow.wake_length": 24.0})
