@@ -184,11 +184,22 @@ def kept(tmp: Path, want) -> dict:
             shutil.copyfile(main / "forces.png", FIGURE)
     if want("budget"):
         out["budget"] = budget(main, 244)
-    if want("h035") or want("h025") or want("budget_h025") or want("fits"):
+    if want("dt025"):
+        dt025 = bodykit.resume(main, tmp / "dt025", {"time.end": 192.0, "time.dt": 0.025})
+        out["dt025"] = shedding(dt025, 1, 176.0)
+    if want("cut24"):
+        cut24 = bodykit.resume(main, tmp / "cut24", {"time.end": 206.0,
+                                                     "flow.wake_length": 24.0})
+        two = shedding(cut24, 2, 176.0)
+        out["cut24"] = shedding(cut24, 1, 184.0, two_start=176.0,
+                                two_spread=two["swing_spread"])
+    finer = ("h025", "budget_h025", "fits")
+    if want("h035") or any(want(g) for g in finer):
         h035 = bodykit.resume(main, tmp / "h035", {"time.end": 194.0,
                                                    "discretization.spacing": 0.035,
                                                    "time.dt": 0.03})
         out["h035"] = shedding(h035, 1, 172.0, **{"from": "h = 0.05 at T = 170"})
+    if any(want(g) for g in finer):
         h025 = bodykit.resume(h035, tmp / "h025", {"time.end": 220.0,
                                                    "discretization.spacing": 0.025,
                                                    "time.dt": 0.025})
@@ -198,15 +209,6 @@ def kept(tmp: Path, want) -> dict:
         out["budget_h025"] = {k: budget_h025[k] for k in ("steps", "T", "viscous", "cross",
                                                           "friction", "pressure")}
         out["fits"] = fits(out["h025"], window)
-    if want("cut24"):
-        cut24 = bodykit.resume(main, tmp / "cut24", {"time.end": 206.0,
-                                                     "flow.wake_length": 24.0})
-        two = shedding(cut24, 2, 176.0)
-        out["cut24"] = shedding(cut24, 1, 184.0, two_start=176.0,
-                                two_spread=two["swing_spread"])
-    if want("dt025"):
-        dt025 = bodykit.resume(main, tmp / "dt025", {"time.end": 192.0, "time.dt": 0.025})
-        out["dt025"] = shedding(dt025, 1, 176.0)
     return {k: v for k, v in out.items() if want(k)}
 
 
