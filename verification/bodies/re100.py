@@ -186,13 +186,13 @@ def kept(tmp: Path, want) -> dict:
         out["budget"] = budget(main, 244)
     if want("dt025"):
         dt025 = bodykit.resume(main, tmp / "dt025", {"time.end": 192.0, "time.dt": 0.025})
-        out["dt025"] = shedding(dt025, 1, 176.0)
+        out["dt025"] = shedding(dt025, 1, 176.0, base="main")
     if want("cut24"):
         cut24 = bodykit.resume(main, tmp / "cut24", {"time.end": 206.0,
                                                      "flow.wake_length": 24.0})
         two = shedding(cut24, 2, 176.0)
         out["cut24"] = shedding(cut24, 1, 184.0, two_start=176.0,
-                                two_spread=two["swing_spread"])
+                                two_spread=two["swing_spread"], base="main")
     finer = ("h025", "budget_h025", "fits")
     if want("h035") or any(want(g) for g in finer):
         h035 = bodykit.resume(main, tmp / "h035", {"time.end": 194.0,
