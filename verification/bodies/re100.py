@@ -198,12 +198,12 @@ def kept(tmp: Path, want) -> dict:
         h035 = bodykit.resume(main, tmp / "h035", {"time.end": 194.0,
                                                    "discretization.spacing": 0.035,
                                                    "time.dt": 0.03})
-        out["h035"] = shedding(h035, 1, 172.0, **{"from": "h = 0.05 at T = 170"})
+        out["h035"] = shedding(h035, 1, 172.0, base="main", **{"from": "h = 0.05 at T = 170"})
     if any(want(g) for g in finer):
         h025 = bodykit.resume(h035, tmp / "h025", {"time.end": 220.0,
                                                    "discretization.spacing": 0.025,
                                                    "time.dt": 0.025})
-        out["h025"] = shedding(h025, 1, 200.0, rotation=case(h025)["rotation"],
+        out["h025"] = shedding(h025, 1, 200.0, rotation=case(h025)["rotation"], base="main",
                                **{"from": "h = 0.035 at T = 194"})
         budget_h025 = budget(h025, 4)
         out["budget_h025"] = {k: budget_h025[k] for k in ("steps", "T", "viscous", "cross",
@@ -427,7 +427,20 @@ def render(f):
     x, s, u, v = facts("cut24"), facts("dt025"), facts("budget"), facts("budget_h025")
     q, fit, w = facts("qu2013"), facts("fits"), facts("dropped_bitwise")
     d, e, h, k = facts("dropped"), facts("dropped_fine"), facts("dropped_h05"), facts("dropped_cut24")
-    dh, last = h, m["last_period"]
+    dh = h
+
+    def base(g):
+        """The run a continuation starts from (its T = 170 checkpoint), and its name."""
+        if g.get("base") == "main":
+            return new, "the case as shipped"
+        return m, "the h = 0.05 run without the wall images"
+
+    (bx, x_from), (bs, s_from) = base(x), base(s)
+    if b.get("base") or c.get("base"):
+        raise ValueError("re100: the h = 0.035 and 0.025 facts continue the case as shipped, "
+                         "and this section's text compares them with the run without the "
+                         "wall images: write the text for them")
+    lx, ls = bx["last_period"], bs["last_period"]
     spread = u["emission"] - u["pressure"]
     viscous = spread + u["diffusion"]
     domains = [f"{cd:.3f} at {'H = ' if j == 0 else ''}{size:g} D"
@@ -470,9 +483,11 @@ Re = 20 recirculation length on Fornberg's, are not what holds the Re = 100 drag
 runs at finer spacings (the table below) were made before the images.
 
 """
-    text += """The case before the wall images (`diffusion.wall_images` did not exist, and the wall's
-friction was the Shepard estimate), from whose T = 170 checkpoint the continuations of
-this section start:
+    starts = ("the continuations of this section start" if bx is m and bs is m else
+              "the continuations at finer spacings start")
+    text += f"""The case before the wall images (`diffusion.wall_images` did not exist, and the wall's
+friction was the Shepard estimate), from whose T = 170 checkpoint
+{starts}:
 
 """
     if m.get("resumed"):
@@ -513,24 +528,25 @@ the wall, below the target's {TARGET_CD[0]:.2f}: the target stays {reached(c['cd
 spacing (with dt refined alongside) is not what holds it.
 
 """.replace("{spacing_table}", spacing_tbl)
-    text += f"""Nor is the wake cut. Continued from the h = 0.05 run's T = 170 checkpoint with the cut twice
-as far behind (`vortexblob tool cylinder_continue runs/cylinder_re100 runs/re100_cut24
+    text += f"""Nor is the wake cut. Continued from the T = 170 checkpoint of {x_from} ({at(f['cut24'])})
+with the cut twice as far behind (`vortexblob tool cylinder_continue runs/cylinder_re100 runs/re100_cut24
 --set time.end=206 --set flow.wake_length=24.0`; the far wake's nodes between 12 and 24 move
 on out of the way by T = 182), then `vortexblob tool cylinder_shedding runs/re100_cut24
 --start {x['start']:g} --periods 1`: over T = {x['window'][0]:.1f} to {x['window'][1]:.1f}, St {x['strouhal']:.4f}, mean C_D {x['cd_mean']:.4f} (wall {x['cd_wall_mean']:.4f}),
 lift swing {x['cl_swing']:.3f} (with the period before it, `--start {x['two_start']:g} --periods 2`, the two swings
-differ by {pc(x['two_spread'], 1)} of their mean: the longer wake had {'not ' if x['two_spread'] > PERIODIC_SPREAD else ''}settled), against St {last['strouhal']:.4f}, {last['cd_mean']:.4f}
-(wall {last['cd_wall_mean']:.4f}) and {last['cl_swing']:.3f} over the last period of the cut at 12 (`vortexblob tool
-cylinder_shedding runs/cylinder_re100 --start {last['start']:g} --periods 1`); {n(x['steps'])} steps,
+differ by {pc(x['two_spread'], 1)} of their mean: the longer wake had {'not ' if x['two_spread'] > PERIODIC_SPREAD else ''}settled), against St {lx['strouhal']:.4f}, {lx['cd_mean']:.4f}
+(wall {lx['cd_wall_mean']:.4f}) and {lx['cl_swing']:.3f} over the last period of the cut at 12 (`vortexblob tool
+cylinder_shedding runs/cylinder_re100 --start {lx['start']:g} --periods 1`); {n(x['steps'])} steps,
 {n(x['blobs'])} blobs at T = {x['end']:g}, {n(x['wall_s'])} s ({x['s_a_step']:.1f} s a step). The cut twice as far behind moves the mean
-drag by {pc(abs(change(x['cd_mean'], last['cd_mean'])))}.
+drag by {pc(abs(change(x['cd_mean'], lx['cd_mean'])))}.
 
 """
-    text += f"""Nor is the step: the same checkpoint continued at half the step (`vortexblob tool
+    same = "the same checkpoint" if bs is bx else f"the T = 170 checkpoint of {s_from}"
+    text += f"""Nor is the step: {same} continued at half the step ({at(f['dt025'])}; `vortexblob tool
 cylinder_continue runs/cylinder_re100 runs/re100_dt025 --set time.end=192 --set
 time.dt=0.025`, then `vortexblob tool cylinder_shedding runs/re100_dt025 --start 176
 --periods 1`) gives over T = {s['window'][0]:.1f} to {s['window'][1]:.1f} St {s['strouhal']:.4f}, mean C_D {s['cd_mean']:.4f} (wall {s['cd_wall_mean']:.4f}) and
-lift swing {s['cl_swing']:.3f}, against {last['cd_mean']:.4f} (wall {last['cd_wall_mean']:.4f}) and {last['cl_swing']:.3f} at dt = 0.05; {n(s['steps'])} steps, {n(s['blobs'])}
+lift swing {s['cl_swing']:.3f}, against {ls['cd_mean']:.4f} (wall {ls['cd_wall_mean']:.4f}) and {ls['cl_swing']:.3f} at dt = 0.05; {n(s['steps'])} steps, {n(s['blobs'])}
 blobs, {n(s['wall_s'])} s ({s['s_a_step']:.1f} s a step).
 
 """
@@ -586,7 +602,7 @@ Re = 100 and its lift swing that of a weaker shedding; a lower effective Reynold
 not found: the spacing raised the RMS lift by {pc(change(c['cl_rms'], m['cl_rms']), 0)} from h = 0.05 to 0.025, while the lift
 swing moved by {spc(change(c['cl_swing'], b['cl_swing']), 1).replace('+', '')} from h = 0.035 to 0.025 ({b['cl_swing']:.3f} to {c['cl_swing']:.3f}: settled in the spacing);
 the step and the wake cut's distance (12 or 24 behind) did not move the lift swing by
-more than {ceil_half_percent(max(abs(change(s['cl_swing'], last['cl_swing'])), abs(change(x['cl_swing'], last['cl_swing'])))):g} %.
+more than {ceil_half_percent(max(abs(change(s['cl_swing'], ls['cl_swing'])), abs(change(x['cl_swing'], lx['cl_swing'])))):g} %.
 
 """
     text += "#### Before the far wake (`far_wake = \"dropped\"`, the code before commit 0d0df2a)\n\n"
