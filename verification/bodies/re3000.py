@@ -14,8 +14,7 @@ from verification import bodykit, pagekit
 from verification.bodies.re550 import case_run
 from verification.bodykit import at, n, pc
 
-GROUPS = {"images": "the case to T = 7 with the wall images",
-          "before": "the earlier run before the images, read at T = 5"}
+GROUPS = {"images": "the case to T = 7 with the wall images"}
 PEAK_TIMES = (3.7, 4.0, 4.5)
 BLOB_TIMES = (0.5, 2.5, 5, 7)
 
@@ -40,28 +39,24 @@ def reached(value, target, band) -> str:
 
 
 def render(f):
-    g, b = f["images"]["facts"], f["before"]["facts"]
-    c, cb = g["checks"], b["checks"]
+    g = f["images"]["facts"]
+    c = g["checks"]
     peaks = ", ".join(f"{v:.3f} at {'T = ' if i == 0 else ''}{float(t):.1f}"
                       for i, (t, v) in enumerate(g["cd_at"].items()))
-    table = bodykit.table(["check", "target (the issue)", "measured", "before"], [
+    table = bodykit.table(["check", "target (the issue)", "measured"], [
         ("C_D against the Collins-Dennis series, 0.1 <= T <= 0.45", "within 5 %",
-         f"largest deviation {pc(c['collins_dennis_max_dev'])}", pc(cb["collins_dennis_max_dev"])),
+         f"largest deviation {pc(c['collins_dennis_max_dev'])}"),
         ("minimum C_D", "0.31 +- 0.03 near T = 0.6",
-         f"{c['min']:.4f} at T = {c['T_min']:.3f}: {reached(c['min'], 0.31, 0.03)}",
-         f"{cb['min']:.3f} at T = {cb['T_min']:.3f}"),
+         f"{c['min']:.4f} at T = {c['T_min']:.3f}: {reached(c['min'], 0.31, 0.03)}"),
         ("peak C_D", "1.42 +- 0.07 near T = 3.7",
-         f"{c['peak']:.3f} at T = {c['T_peak']:.3f} ({peaks}): {reached(c['peak'], 1.42, 0.07)}",
-         f"{cb['peak']:.3f} at T = {cb['T_peak']:.2f}"),
+         f"{c['peak']:.3f} at T = {c['T_peak']:.3f} ({peaks}): {reached(c['peak'], 1.42, 0.07)}"),
         ("RMS deviation from KL95 at its points, 0.1 <= T <= 6 (the digitised curve ends at "
-         "T = 6)", "", f"{pc(c['kl95_rms_dev'])} ({pc(g['kl95_rms_dev_5'])} to T = 5)",
-         f"{pc(cb['kl95_rms_dev'])} to T = 5"),
-        ("C_D(5), C_D(6), C_D(7)", "", ", ".join(f"{v:.3f}" for v in g["cd_end"]),
-         f"{cb['cd_5']:.3f} at T = 5"),
+         "T = 6)", "", f"{pc(c['kl95_rms_dev'])} ({pc(g['kl95_rms_dev_5'])} to T = 5)"),
+        ("C_D(5), C_D(6), C_D(7)", "", ", ".join(f"{v:.3f}" for v in g["cd_end"])),
         ("total circulation", "0 to 1e-10 of sum \\|Omega\\|",
          f"at most {g['circulation_max']:.1e} in diagnostics.csv; "
          f"{abs(g['circulation_end']) / g['abs_end']:.1e} of sum \\|Omega\\| = "
-         f"{g['abs_end']:.2f} at T = {g['T_end']:g}", "")])
+         f"{g['abs_end']:.2f} at T = {g['T_end']:g}")])
     blobs = list(g["blobs_at"].items())
     t = g["timers"]
     start, end, gap = g["wall_gap"]
@@ -69,9 +64,7 @@ def render(f):
     alone = (f", its first {n(shared['seconds'])} or so seconds (to about T = {shared['T']:g}) "
              "with the cores shared with the\ntest suite, the rest alone") if shared else ""
     return f"""`vortexblob run cases/cylinder_re3000.toml`, then `vortexblob tool cylinder_checks
-RUN_DIR` (the run of the case as shipped to T = {g['T_end']:g} {at(f['images'])}, with the wall images;
-the column "before" is the earlier run without them ({at(f['before'])}), read at T = {b['T_end']:g} where it
-stopped):
+RUN_DIR` (the run of the case as shipped to T = {g['T_end']:g} {at(f['images'])}, with the wall images):
 
 {table}
 
@@ -86,7 +79,7 @@ The wall's estimate (pressure + shear) is within {math.ceil(1e4 * gap - 1e-9) / 
 
 
 pagekit.section("re3000", "Re = 3000 (`cases/cylinder_re3000.toml`: h = 0.00365, dt = 0.005)",
-                50, measure, render, level=3, groups=GROUPS, records=("before",), cost_s=5700)
+                50, measure, render, level=3, groups=GROUPS, cost_s=5700)
 
 
 if __name__ == "__main__":
