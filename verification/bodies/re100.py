@@ -528,7 +528,7 @@ the wall, below the target's {TARGET_CD[0]:.2f}: the target stays {reached(c['cd
 spacing (with dt refined alongside) is not what holds it.
 
 """.replace("{spacing_table}", spacing_tbl)
-    text += f"""Nor is the wake cut. Continued from the T = 170 checkpoint of {x_from} ({at(f['cut24'])})
+    text += f"""Nor is the wake cut. Continued from the T = 170 checkpoint of {x_from} (measured {at(f['cut24'])})
 with the cut twice as far behind (`vortexblob tool cylinder_continue runs/cylinder_re100 runs/re100_cut24
 --set time.end=206 --set flow.wake_length=24.0`; the far wake's nodes between 12 and 24 move
 on out of the way by T = 182), then `vortexblob tool cylinder_shedding runs/re100_cut24
@@ -542,12 +542,14 @@ drag by {pc(abs(change(x['cd_mean'], lx['cd_mean'])))}.
 
 """
     same = "the same checkpoint" if bs is bx else f"the T = 170 checkpoint of {s_from}"
-    text += f"""Nor is the step: {same} continued at half the step ({at(f['dt025'])}; `vortexblob tool
+    text += f"""Nor is the step: {same} continued at half the step (measured {at(f['dt025'])}; `vortexblob tool
 cylinder_continue runs/cylinder_re100 runs/re100_dt025 --set time.end=192 --set
 time.dt=0.025`, then `vortexblob tool cylinder_shedding runs/re100_dt025 --start 176
 --periods 1`) gives over T = {s['window'][0]:.1f} to {s['window'][1]:.1f} St {s['strouhal']:.4f}, mean C_D {s['cd_mean']:.4f} (wall {s['cd_wall_mean']:.4f}) and
 lift swing {s['cl_swing']:.3f}, against {ls['cd_mean']:.4f} (wall {ls['cd_wall_mean']:.4f}) and {ls['cl_swing']:.3f} at dt = 0.05; {n(s['steps'])} steps, {n(s['blobs'])}
-blobs, {n(s['wall_s'])} s ({s['s_a_step']:.1f} s a step).
+blobs, {n(s['wall_s'])} s ({s['s_a_step']:.1f} s a step). The two estimates of the drag part by {pc(abs(change(s['cd_mean'], s['cd_wall_mean'])), 1)} at half
+the step against {pc(abs(change(ls['cd_mean'], ls['cd_wall_mean'])), 1)} at dt = 0.05: the wall's drag moves with the step by {spc(change(s['cd_wall_mean'], ls['cd_wall_mean']), 1)}, the
+impulse drag by {spc(change(s['cd_mean'], ls['cd_mean']), 2)}.
 
 """
     pairs = ("" if u.get("pair_net") is None else "; the far wake's pair terms (advection of the "
