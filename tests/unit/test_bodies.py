@@ -466,6 +466,34 @@ def test_wake_cut_keeps_the_impulse_of_blobs_that_move_on_with_the_stream(cell):
         assert len(cut.far_circulation) == 0 and not cut.velocity(targets, t).any()
 
 
+def test_far_wake_and_blob_pair_terms_cancel():
+    """WakeCut.apply takes the blobs' velocity at the far wake's nodes with the nodes'
+    core, the kernel the nodes act on the blobs with (WakeCut.velocity), so that the pair
+    terms cancel: sum over nodes of Gamma_n u_blobs(x_n) = - sum over blobs of
+    Omega_b u_far(x_b), the kernel being odd. With the blobs' own core at the nodes (a
+    smaller one) they would not cancel (checked here, so that the identity is not met by
+    accident)."""
+    walls = bodies.Wall([bodies.circle(spacing=0.1)], 0.1, 0.01, 0.05)
+    cut = bodies.WakeCut(walls.shapes, (1.0, 0.0), 1.0, 0.4, 0.4)
+    rng = np.random.default_rng(7)
+    cut.apply(rng.uniform(2.5, 6.0, (300, 2)), rng.normal(size=300), 0.05, 1.3)
+    assert len(cut.far_circulation) > 20
+    blobs, omega = rng.uniform(-3.0, 5.0, (400, 2)), rng.normal(size=400)
+    nodes = cut.far_positions(1.3)
+    at_blobs = biot_savart.velocity(nodes, cut.far_circulation, cut.core, blobs, method="direct")
+
+    def pair_sum(core_at_nodes):
+        at_nodes = biot_savart.velocity(blobs, omega, core_at_nodes, nodes, method="direct")
+        one_side = cut.far_circulation @ at_nodes
+        return one_side + omega @ at_blobs, one_side
+
+    net, one_side = pair_sum(cut.core)
+    assert np.abs(one_side).max() > 1.0
+    assert np.abs(net).max() < 1e-12 * np.abs(one_side).max()  # measured 1.1e-15
+    other, _ = pair_sum(0.1)
+    assert np.abs(other).max() > 1e-3 * np.abs(one_side).max()  # measured 0.069
+
+
 def test_far_wake_restored_onto_another_lattice_keeps_its_circulation_and_impulse():
     """A continuation at another spacing gathers the far wake onto its own lattice: the sum
     and the first moments (the impulse) stay to round-off; at the same spacing the nodes
