@@ -427,8 +427,6 @@ def render(f):
     x, s, u, v = facts("cut24"), facts("dt025"), facts("budget"), facts("budget_h025")
     q, fit, w = facts("qu2013"), facts("fits"), facts("dropped_bitwise")
     d, e, h, k = facts("dropped"), facts("dropped_fine"), facts("dropped_h05"), facts("dropped_cut24")
-    dh = h
-
     def base(g):
         """The run a continuation starts from (its T = 170 checkpoint), and its name."""
         if g.get("base") == "main":
@@ -500,9 +498,9 @@ T = {m['resumed']['T']:g} are what {commit(f['before_images']).removeprefix('com
 """
     text += main_table(m) + "\n\n"
     text += f"""The far wake is what moved St onto its target: with it dropped, the same case settled to
-St {dh['strouhal']:.3f} (the table below), {pc(change(dh['strouhal'], TARGET_ST[0]), 0)} high. The mean drag fell with it ({dh['cd_mean']:.3f} -> {m['cd_mean']:.3f}): the
+St {h['strouhal']:.3f} (the table below), {pc(change(h['strouhal'], TARGET_ST[0]), 0)} high. The mean drag fell with it ({h['cd_mean']:.3f} -> {m['cd_mean']:.3f}): the
 swinging cross-flow of the vortices vanishing at the cut had driven a larger lift swing
-({dh['cl_swing']:.2f} against {m['cl_swing']:.2f}) and with it more drag. The drag stays below its target; this run's
+({h['cl_swing']:.2f} against {m['cl_swing']:.2f}) and with it more drag. The drag stays below its target; this run's
 spacing gives 4 blobs across the boundary layer thickness D / sqrt(Re) = 0.2, and this
 run's early impulse drag is {-100 * m['early'][1]:.1f} to {pc(-m['early'][0], 1)} below the Collins-Dennis series at T = 0.2 to
 0.45 (its forces.csv against `analytic.collins_dennis_drag(100, T)`; at the Re = 550
