@@ -1,5 +1,5 @@
-"""What made the Re = 40 recirculation region long: at Re = 20, the case with and without
-the wall images against Fornberg (1980) (`vortexblob tool cylinder_steady`).
+"""The wall's zero-flux condition and the recirculation length at Re = 20: the case with and
+without the wall images against Fornberg (1980) (`vortexblob tool cylinder_steady`).
 
     python -m verification.bodies.re20 [--quick]
 """
@@ -83,7 +83,7 @@ too slowly. With the images the length is within {pc(abs(b['length_vs']), 1)} of
 """
 
 
-pagekit.section("re20", "What made the region long: the wall's zero-flux condition", 70,
+pagekit.section("re20", "Re = 20: the wall's zero-flux condition and the recirculation length", 70,
                 measure, render, level=4, groups=GROUPS, cost_s=5400)
 
 

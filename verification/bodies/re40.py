@@ -77,22 +77,34 @@ def row(g) -> tuple:
 def render(f):
     a, b, s = f["h05"]["facts"], f["h035"]["facts"], f["budget"]["facts"]
     c, w = f["cut24"]["facts"], f["far_wake_velocity"]["facts"]
+    if not a.get("images"):
+        raise ValueError("re40: the text is written for runs with the wall images; these facts "
+                         "were measured without them")
     table = bodykit.table(["spacing", "dt", "T", "impulse drag", "wall drag (pressure, friction)",
                            "recirculation length", "blobs", "wall s (s a step)"], [row(a), row(b)])
-    if a.get("images"):
-        made = f"""The runs of this table have the wall images ({at(f['h05'])})."""
-    else:
-        made = """The runs of this table were made before the
-wall images existed (the code up to commit f6fa805; the same flow as `--set diffusion.wall_images=false`
-now, the wall friction then from the Shepard estimate); the wall images' runs follow in
-"What made the region long"."""
     spread = s["emission"] - s["pressure"]
     viscous = spread + s["diffusion"]
-    shared = ", on cores\n  shared with a test run" if c.get("shared") else ""
+    gap_a, gap_b = change(a["cd"], a["wall"]), change(b["cd"], b["wall"])
+    if a["cd_vs"] * a["wall_vs"] < 0 and b["cd_vs"] * b["wall_vs"] < 0:
+        sides = "bracket Fornberg's drag"
+    elif min(a["cd_vs"], a["wall_vs"], b["cd_vs"], b["wall_vs"]) > 0:
+        sides = "lie above Fornberg's drag"
+    elif max(a["cd_vs"], a["wall_vs"], b["cd_vs"], b["wall_vs"]) < 0:
+        sides = "lie below Fornberg's drag"
+    else:
+        sides = "lie on either side of Fornberg's drag or on one side, by the spacing"
+    closer = "draws them together" if abs(gap_b) < abs(gap_a) else "draws them apart"
+    settled = abs(b["drift"][0]) < 1e-3 and abs(b["drift"][1]) < 1e-3
+    moved_b = change(b["length"], a["length"])
+    moved_c = change(c["length"], a["length"])
+    unfound = "" if abs(b["length_vs"]) < 0.05 else f""" With the images the region is
+  still long at Re = 40; what keeps it long is not found here (the wake cut twice as far
+  behind {'shortens' if moved_c < 0 else 'lengthens'} it by {pc(abs(moved_c), 1)}, below)."""
     return f"""Below the onset of shedding the wake settles to a steady one, for which Fornberg (1980,
 J. Fluid Mech. 98, 819-855) gives the drag and the length of the recirculation region in
 an unbounded fluid: at Re = 40, C_D {FORNBERG['cd']:.2f} and {FORNBERG['length']:.2f} D. The case has the Re = 100 case's
-spacing and step and no perturbing vortices. {made} `vortexblob run cases/cylinder_re40.toml --out
+spacing and step, the wall images (item 1 of "One step") and no perturbing vortices; the
+runs {at(f['h05'])}. `vortexblob run cases/cylinder_re40.toml --out
 runs/cylinder_re40` (stopped by an interrupt at T = {a['first_stop']:g}, which writes a checkpoint, and
 resumed with `--resume` to a second interrupt at T = {a['length_T']:g}), then `vortexblob tool
 cylinder_steady runs/cylinder_re40 --last {a['window'][1] - a['window'][0]:g}` (the means of forces.csv over the
@@ -101,17 +113,17 @@ last {a['window'][1] - a['window'][0]:g} time units written, T = {a['window'][0]
 {table}
 
 (Percentages against Fornberg's values.) The drag still moved by {a['drift'][0]:+.4f} (impulse) and
-{a['drift'][1]:+.4f} (wall) over the {a['window'][1] - a['window'][0]:g} time units before T = {a['window'][1]:g}, and the recirculation length by {a['length_first']:.3f} D
+{a['drift'][1]:+.4f} (wall) over the {a['window'][1] - a['window'][0]:g} time units before T = {a['window'][1]:g}, and the recirculation length from {a['length_first']:.3f} D
 at T = {a['first_stop']:g} (`vortexblob tool cylinder_steady` on the checkpoint of the first
-interrupt) to {a['length']:.3f} D: the approach to the steady wake is slow but nearly done. The second
+interrupt) to {a['length']:.3f} D. The second
 row continues the first from T = {a['length_T']:g} (`vortexblob tool cylinder_continue
 runs/cylinder_re40 runs/re40_h035 --set time.end={b['length_T']:g} --set discretization.spacing={b['spacing']:g}
---set time.dt={b['dt']:g} --set output.every=20`, read with `--last 1`); its drags had stopped
-moving (drift {b['drift'][0]:+.4f} and {b['drift'][1]:+.4f} over the last time unit), its recirculation length had
-not ({a['length']:.3f} to {b['length']:.3f} D in {b['length_T'] - a['length_T']:.1f} time units). The steps slow down as the far wake grows: a
+--set time.dt={b['dt']:g} --set output.every=20`, read with `--last 1`); its drags {'had stopped moving' if settled else 'still moved'}
+(drift {b['drift'][0]:+.4f} and {b['drift'][1]:+.4f} over the last time unit), its recirculation length went from
+{a['length']:.3f} to {b['length']:.3f} D ({spc(moved_b, 1)}) in {b['length_T'] - a['length_T']:.1f} time units. The steps slow down as the far wake grows: a
 steady wake sends vorticity through the cut all the time ({n(a['far_nodes'])} far-wake nodes at
-T = {a['length_T']:g}), and the far wake's velocity at the blobs was a direct sum at that node count
-(since commit 724d2bb the FMM, at `velocity.tolerance` 1e-4, once the far wake
+T = {a['length_T']:g}), and the far wake's velocity at the blobs is the FMM's at that node count
+(since commit 724d2bb, at `velocity.tolerance` 1e-4, once the far wake
 holds more than 1,500 nodes and the blobs are at least twice as many:
 `biot_savart.TARGETS_CROSSOVER`, measured by `python -m verification.measurements.far_wake_velocity` {at(f['far_wake_velocity'])}, where
 the direct sum over {n(w['sources'][0])} to {n(w['sources'][1])} nodes at {' and '.join(n(t) for t in w['targets'])} blobs took {w['ratio'][0]:.2f} to {w['ratio'][1]:.2f}
@@ -119,9 +131,9 @@ times the FMM's time; not measured in a cylinder run).
 
 What the steady wake says:
 
-- The two force estimates bracket Fornberg's drag, and refining the spacing draws them
-  together (the gap from {pc(change(a['cd'], a['wall']), 1)} to {pc(change(b['cd'], b['wall']), 1)} of the wall's), the wall's moving most ({spc(change(b['wall'], a['wall']), 1)},
-  its friction {spc(change(b['friction'], a['friction']), 1)} and pressure {spc(change(b['pressure'], a['pressure']), 1)}; the impulse {spc(change(b['cd'], a['cd']), 1)}). `vortexblob tool
+- The two force estimates {sides}, and refining the spacing {closer}
+  (the gap from {pc(gap_a, 1)} to {pc(gap_b, 1)} of the wall's), the wall's moving by {spc(change(b['wall'], a['wall']), 1)}
+  (its friction {spc(change(b['friction'], a['friction']), 1)} and pressure {spc(change(b['pressure'], a['pressure']), 1)}; the impulse {spc(change(b['cd'], a['cd']), 1)}). `vortexblob tool
   cylinder_force_budget runs/cylinder_re40 --steps {s['steps']}` (on the checkpoint of the
   first interrupt, T = {s['T'][0]:.2f} to {s['T'][1]:.2f}, {at(f['budget'])}) splits the impulse drag of {s['impulse']:.4f} as at Re = 100:
   the emission {s['emission']:.4f} (the wall's pressure drag {s['pressure']:.4f} and the sheet's spread {spread:.4f}),
@@ -129,23 +141,20 @@ What the steady wake says:
   the wall friction is {s['friction']:.4f} against the impulse's viscous {viscous:.4f} ({viscous + s['cross']:.4f} with the cross
   term). Which of the two viscous estimates is nearer the flow's own friction is not
   measured here.
-- The flow is not Fornberg's: its recirculation region is {100 * b['length_vs']:.0f} % (h = {b['spacing']:g}) to {100 * a['length_vs']:.0f} %
-  (h = {a['spacing']:g}) longer than his {FORNBERG['length']:.2f} D, and shortens only slowly with the spacing (the
-  cause, found at Re = 20: the wall's zero-flux condition, in "What made the region long"
-  below). A steady
-  wake shows, without the shedding's dynamics, that the flow itself (not only the force
-  estimates) departs from the unbounded fluid's, as the Re = 100 drag below its target
-  may. The wake cut was the first suspect: {a['cut_D']:g} D behind the cylinder it is {a['cut_D'] - a['length']:.1f} D behind the
-  end of the recirculation region, the far wake's nodes move at U where the flow on the
+- The recirculation region is {spc(a['length_vs'], 1)} (h = {a['spacing']:g}) and {spc(b['length_vs'], 1)} (h = {b['spacing']:g}) from
+  Fornberg's {FORNBERG['length']:.2f} D (what the wall images do to it is measured at Re = 20, in "Re = 20:
+  the wall's zero-flux condition and the recirculation length" below).{unfound} The wake cut, {a['cut_D']:g} D behind the cylinder, is {a['cut_D'] - a['length']:.1f} D behind the
+  end of the region; the far wake's nodes move at U where the flow on the
   axis at the cut moves at {a['u_at_cut']:.4f} U (of which the far wake's own velocity {a['far_u_at_cut']:.4f}), and the
   far wake's velocity on the axis at the end of the region is {a['far_u_at_end']:.4f} U (the script's
   lines at T = {a['length_T']:g}). With the cut twice as far behind (`vortexblob tool
   cylinder_continue runs/cylinder_re40 runs/re40_cut24 --set time.end={c['length_T']:g} --set
   flow.wake_length=24.0 --set output.every=20` from T = {a['length_T']:g}, read with `--last 1`, {at(f['cut24'])}) the
-  region grows instead, to {c['length']:.3f} D at T = {c['length_T']:g} ({spc(c['length_vs'], 1)}), the impulse drag to {c['cd']:.4f} and
-  the wall's falls to {c['wall']:.4f} (pressure {c['pressure']:.4f}, friction {c['friction']:.4f}), still drifting ({c['drift'][0]:+.4f}
-  and {c['drift'][1]:+.4f} over the last time unit); the far wake's velocity at the end of the region is
-  {c['far_u_at_end']:.4f} U there. {n(c['steps'])} steps, {n(c['blobs'])} blobs at T = {c['length_T']:g}, {n(c['wall_s'])} s ({c['s_a_step']:.1f} s a step{shared}). The near cut is not what makes the region long.
+  region is {c['length']:.3f} D at T = {c['length_T']:g} ({spc(c['length_vs'], 1)}; {spc(moved_c, 1)} from the case's), the impulse drag {c['cd']:.4f} and
+  the wall's {c['wall']:.4f} (pressure {c['pressure']:.4f}, friction {c['friction']:.4f}; {spc(change(c['cd'], a['cd']), 1)} and
+  {spc(change(c['wall'], a['wall']), 1)} from the case's), drifting by {c['drift'][0]:+.4f}
+  and {c['drift'][1]:+.4f} over the last time unit; the far wake's velocity at the end of the region is
+  {c['far_u_at_end']:.4f} U there. {n(c['steps'])} steps, {n(c['blobs'])} blobs at T = {c['length_T']:g}, {n(c['wall_s'])} s ({c['s_a_step']:.1f} s a step).
 """
 
 
