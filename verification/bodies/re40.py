@@ -97,6 +97,13 @@ def render(f):
     settled = abs(b["drift"][0]) < 1e-3 and abs(b["drift"][1]) < 1e-3
     moved_b = change(b["length"], a["length"])
     moved_c = change(c["length"], a["length"])
+    if w["ratio"][0] >= 1:
+        verdict = ": the FMM the faster at each size"
+    elif w["ratio"][1] < 1:
+        verdict = ": the direct sum the faster at each size, the crossover too low at this commit"
+    else:
+        verdict = (": the direct sum the faster at some of these sizes, the crossover not "
+                   "what this commit's timings give")
     unfound = "" if abs(b["length_vs"]) < 0.05 else f""" With the images the region is
   still long at Re = 40; what keeps it long is not found here (the wake cut twice as far
   behind {'shortens' if moved_c < 0 else 'lengthens'} it by {pc(abs(moved_c), 1)}, below)."""
@@ -120,14 +127,13 @@ row continues the first from T = {a['length_T']:g} (`vortexblob tool cylinder_co
 runs/cylinder_re40 runs/re40_h035 --set time.end={b['length_T']:g} --set discretization.spacing={b['spacing']:g}
 --set time.dt={b['dt']:g} --set output.every=20`, read with `--last 1`); its drags {'had stopped moving' if settled else 'still moved'}
 (drift {b['drift'][0]:+.4f} and {b['drift'][1]:+.4f} over the last time unit), its recirculation length went from
-{a['length']:.3f} to {b['length']:.3f} D ({spc(moved_b, 1)}) in {b['length_T'] - a['length_T']:.1f} time units. The steps slow down as the far wake grows: a
-steady wake sends vorticity through the cut all the time ({n(a['far_nodes'])} far-wake nodes at
-T = {a['length_T']:g}), and the far wake's velocity at the blobs is the FMM's at that node count
-(since commit 724d2bb, at `velocity.tolerance` 1e-4, once the far wake
-holds more than 1,500 nodes and the blobs are at least twice as many:
-`biot_savart.TARGETS_CROSSOVER`, measured by `python -m verification.measurements.far_wake_velocity` {at(f['far_wake_velocity'])}, where
-the direct sum over {n(w['sources'][0])} to {n(w['sources'][1])} nodes at {' and '.join(n(t) for t in w['targets'])} blobs took {w['ratio'][0]:.2f} to {w['ratio'][1]:.2f}
-times the FMM's time; not measured in a cylinder run).
+{a['length']:.3f} to {b['length']:.3f} D ({spc(moved_b, 1)}) in {b['length_T'] - a['length_T']:.1f} time units. A steady wake sends
+vorticity through the cut all the time ({n(a['far_nodes'])} far-wake nodes at T = {a['length_T']:g}), and the far wake's
+velocity at the blobs is the FMM's at that node count (`biot_savart.TARGETS_CROSSOVER`: at
+`velocity.tolerance` 1e-4, once the far wake holds more than 1,500 nodes and the blobs are
+at least twice as many). `python -m verification.measurements.far_wake_velocity`
+{at(f['far_wake_velocity'])} gives the direct sum's time over the FMM's, for {n(w['sources'][0])} to {n(w['sources'][1])} nodes at
+{' and '.join(n(t) for t in w['targets'])} blobs, {w['ratio'][0]:.2f} to {w['ratio'][1]:.2f}{verdict} (not measured in a cylinder run).
 
 What the steady wake says:
 
