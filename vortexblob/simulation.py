@@ -186,7 +186,7 @@ class Simulation:
         """One step of time.dt (the last one ends exactly at time.end)."""
         t0, t1 = self.time, self.time_at(self.step_count + 1)
         dt = t1 - t0
-        self._integrate(t0, dt)
+        far_moved = self._integrate(t0, dt)
         self._redistribute(dt)
         self.blobs.positions = self.bodies.reflect(self.blobs.positions, t1)
         self.step_count, self.time = self.step_count + 1, t1
@@ -196,15 +196,16 @@ class Simulation:
             with self.timers("remesh"):
                 self.remesh()
         self.blobs = self.bodies.shed(self.blobs, self._blob_velocity, dt, self.time,
-                                      self.step_count)
+                                      self.step_count, far_moved)
 
     def _integrate(self, t0, dt):
         """The integrator's sub-steps of the velocity and the diffusion rates over dt (a
-        body's first step starts from no blobs: nothing to move)."""
+        body's first step starts from no blobs: nothing to move); returns the change of
+        the far wake's impulse the same stages give (None where no stage ran)."""
         b = self.blobs
         substeps = self.plan.substeps
         sub = dt / substeps
-        state = (b.positions, b.circulation, b.core_radius ** 2)
+        state = (b.positions, b.circulation, b.core_radius ** 2, np.zeros(2))
         if self.frame_pad is not None:
             self.frame = lattice.Frame.of(b.positions, self.scene.discretization.spacing,
                                           self.frame_pad)
@@ -214,14 +215,15 @@ class Simulation:
         finally:
             self.frame = None
         self.blobs = Blobs(state[0], state[1], np.sqrt(state[2]), b.area)
+        return state[3] if len(b) else None
 
     def _rates(self, state, t):
         guards.check_stage(state, self.step_count + 1, t)
-        positions, circulation, core2 = state
+        positions, circulation, core2, _ = state
         core_radius = np.sqrt(core2)
         with self.timers("velocity"):
-            u = self.velocity(blobs=Blobs(positions, circulation, core_radius, self.blobs.area),
-                              t=t)
+            u, far_rate = self.bodies.stage(
+                self._blob_velocity, Blobs(positions, circulation, core_radius, self.blobs.area), t)
         with self.timers("diffusion"):
             if self.frame is not None and hasattr(self.scheme, "lattice_rates"):
                 dcirc, dcore = self.scheme.lattice_rates(self.frame, circulation, core_radius,
@@ -229,7 +231,7 @@ class Simulation:
             else:
                 dcirc, dcore = self.scheme.rates(positions, circulation, core_radius,
                                                  self.blobs.area)
-        return u, dcirc, dcore
+        return u, dcirc, dcore, far_rate
 
     def _redistribute(self, dt):
         """The scheme's move after the step (the random walk) and its redistribution (VRM)."""

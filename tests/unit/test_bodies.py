@@ -561,3 +561,78 @@ def test_strouhal_number_of_a_sampled_sine_and_the_first_row_rule():
             for k, (b, s) in enumerate([("all", "impulse"), ("0", "wall"), ("1", "wall")] * 3)]
     assert [r["t"] for r in bodies.settled(rows, "1")] == [1, 2]
     assert len(bodies.settled(rows, source="wall")) == 5
+
+
+def _with_far_wake(data, integrator):
+    """A Simulation of `data` (a circle in a stream, wake cut 1 behind it) whose far wake
+    holds the circulation of 300 blobs gathered at the start, as if cut earlier (of zero
+    sum, which leaves the run's circulation check as it was)."""
+    from vortexblob.simulation import Simulation
+
+    data = {**data, "flow": {**data["flow"], "wake_length": 1.0},
+            "time": {**data["time"], "integrator": integrator}}
+    sim = Simulation(sc.from_dict(data, "<far wake>"))
+    rng = np.random.default_rng(11)
+    circulation = rng.normal(0.0, 0.05, 300)
+    sim.bodies.cut.apply(rng.uniform([1.5, -0.8], [3.0, 0.8], (300, 2)),
+                         circulation - circulation.mean(), 0.0, sim.time)
+    assert len(sim.bodies.cut.far_circulation) > 20  # 30 nodes of cell 0.4
+    return sim
+
+
+def _nodes_rate(cut, positions, circulation, t):
+    """z x sum_n Gamma_n (U + u_blobs(x_n)), the blobs' velocity at the nodes summed
+    directly with the nodes' core: the rate WakeCut.apply takes at a step's end."""
+    nodes = cut.far_positions(t)
+    w = cut.stream + biot_savart.velocity(positions, circulation, cut.core, nodes,
+                                          method="direct")
+    return np.array([cut.far_circulation @ w[:, 1], -(cut.far_circulation @ w[:, 0])])
+
+
+VORTEX = {**BASE, "bodies": [{"type": "circle", "radius": 0.3}],
+          "vortices": [{"type": "gaussian", "circulation": 0.5, "core_radius": 0.2,
+                        "center": [-0.8, 0.0]}],
+          "discretization": {"spacing": 0.05, "threshold": 1e-9},
+          "time": {"end": 0.1, "dt": 0.05}}
+
+
+def test_a_stage_gives_the_far_wake_impulse_rate_that_the_nodes_sum_gives():
+    """Bodies.stage returns the velocity at the blobs (Bodies.velocity's) and d/dt of the
+    far wake's impulse from the far wake's velocity at the blobs, which the stage has: by
+    the kernel's oddness the sum over the nodes of the blobs' velocity, to round-off; not
+    the rate of the free stream alone (checked, so that the blobs' share is seen)."""
+    sim = _with_far_wake(VORTEX, "rk2")
+    b, cut = sim.blobs, sim.bodies.cut
+    u, rate = sim.bodies.stage(sim._blob_velocity, b, sim.time)
+    assert np.array_equal(u, sim.velocity())
+    expected = _nodes_rate(cut, b.positions, b.circulation, sim.time)
+    stream_only = cut.far_circulation.sum() * np.array([cut.stream[1], -cut.stream[0]])
+    # the far wake's circulation sums to zero: the free stream's share is nil (1.0 measured)
+    assert np.abs(expected - stream_only).max() > 0.5 * np.abs(expected).max()
+    assert np.abs(rate - expected).max() < 1e-10 * np.abs(expected).max()  # measured 3.0e-15
+
+
+@pytest.mark.parametrize("integrator", ["euler", "rk2"])
+def test_a_step_moves_the_far_wake_impulse_by_its_stages_rates(integrator):
+    """Over one step the far wake's impulse moves by the integrator's rule applied to the
+    stages' rates: with Euler dt times the rate at the step's start (the blobs' sum at the
+    nodes, taken independently here); with the midpoint rule by dt times the rate at the
+    half step, which the Euler step of half dt and the nodes' sum at its blobs give."""
+    sim = _with_far_wake(VORTEX, integrator)
+    cut = sim.bodies.cut
+    before, dt, t0 = cut.impulse.copy(), sim.scene.time.dt, sim.time
+    b = sim.blobs
+    if integrator == "euler":
+        expected = dt * _nodes_rate(cut, b.positions, b.circulation, t0)
+    else:
+        u, dcirc, _, _ = sim._rates((b.positions, b.circulation, b.core_radius ** 2,
+                                     np.zeros(2)), t0)
+        half = b.positions + 0.5 * dt * u, b.circulation + 0.5 * dt * dcirc
+        expected = dt * _nodes_rate(cut, *half, t0 + 0.5 * dt)
+    assert sim.plan.substeps == 1
+    removed = cut.removed
+    sim.advance()
+    assert cut.removed == removed  # no blob cut in this step: the impulse moved by the rate alone
+    # measured 1.5e-13 (Euler) and 2.5e-13 (midpoint) of the change; the midpoint rule's
+    # change differs from the step's start rate's by 1.9e-3 of it, which the bound sees
+    assert np.abs(cut.impulse - before - expected).max() < 1e-10 * np.abs(expected).max()

@@ -3,13 +3,18 @@ the same hooks for a scene without them.
 
 The hooks, in the order a step calls them:
 
+- `stage(blob_velocity, blobs, t)`: in each Runge-Kutta stage, the velocity at the blobs
+  (`velocity` at them) and the rate of change of the far wake's impulse (None without a
+  far wake), which the integrator carries through the step beside the blobs;
 - `velocity(blob_velocity, blobs, points, t)`: the velocity at `points` (None: at the
   blobs) of the blobs (`blob_velocity(blobs, points, extra)`, the caller's Biot-Savart
   sum at `points` and after them at the points `extra`, if any), the
   free stream and, with bodies, the far wake and the no-slip sheet (Eq. 38's surface term);
 - `reflect(positions, t)`: the positions with none inside a body at its pose at time t;
-- `shed(blobs, blob_velocity, dt, t, step)`: the blobs after the step's wall flux has left
-  the wall (and the wake cut has removed the far blobs), the step's forces recorded;
+- `shed(blobs, blob_velocity, dt, t, step, far_moved)`: the blobs after the step's wall
+  flux has left the wall (and the wake cut has removed the far blobs), the step's forces
+  recorded; `far_moved` is the far wake's impulse change over the step that the stages'
+  rates add up to (None: taken from the blobs at the step's end);
 - `removed_circulation`: the circulation that left the run on purpose (the wake cut).
 
 Around the run: `place(blobs)` (initial blobs out of the bodies), `scales()` (what the
@@ -63,13 +68,16 @@ class NoBodies:
         u = blob_velocity(blobs, points)
         return u if self.freestream is None else u + self.freestream
 
+    def stage(self, blob_velocity, blobs, t):
+        return self.velocity(blob_velocity, blobs, None, t), None
+
     def inside(self, points) -> np.ndarray:
         return np.zeros(len(points), bool)
 
     def reflect(self, positions, t=None):
         return positions
 
-    def shed(self, blobs, blob_velocity, dt, t, step):
+    def shed(self, blobs, blob_velocity, dt, t, step, far_moved=None):
         return blobs
 
     def scales(self):
@@ -242,35 +250,50 @@ class Bodies(NoBodies):
     def _flow(self, blob_velocity, blobs, points, t, extra=None):
         """The blobs' velocity at `points` (None: at the blobs) and after them at `extra`,
         with the far wake's at time t where the run keeps one and the bodies' own
-        vorticity of solid rotation where they turn."""
+        vorticity of solid rotation where they turn; and the far wake's part alone (None
+        without one)."""
         u = blob_velocity(blobs, points, extra)
         points = blobs.positions if points is None else points
         if extra is not None:
             points = np.vstack((points, extra))
+        far = None
         if self.cut is not None and len(self.cut.far_circulation):
-            u = u + self.cut.velocity(points, t)
+            far = self.cut.velocity(points, t)
+            u = u + far
         rates = [s.rotation_rate for s in self.states]
         if any(rates):
             u = u + self.sheet.rotation_velocity(rates, points)
-        return u
+        return u, far
 
     def _strength(self, velocity_at_quarters):
         return self.sheet.strength(velocity_at_quarters, self._wall_psi(),
                                    self._sheet_circulation())
 
     def velocity(self, blob_velocity, blobs, points, t):
+        return self._velocity(blob_velocity, blobs, points, t)[0]
+
+    def stage(self, blob_velocity, blobs, t):
+        """The velocity at the blobs, and d/dt of the far wake's impulse from the far
+        wake's velocity there (`WakeCut.impulse_rate`): no sum beyond the stage's own."""
+        u, far = self._velocity(blob_velocity, blobs, None, t)
+        if far is None:
+            return u, None
+        return u, self.cut.impulse_rate(blobs.circulation, far[:len(blobs)])
+
+    def _velocity(self, blob_velocity, blobs, points, t):
         self._pose(t)
         points = None if points is None else np.asarray(points, float)
         targets = blobs.positions if points is None else points
-        with_wall = self._flow(blob_velocity, blobs, points, t, extra=self.sheet.quarter_points)
+        with_wall, far = self._flow(blob_velocity, blobs, points, t,
+                                    extra=self.sheet.quarter_points)
         gamma = self._strength(with_wall[len(targets):])
         stream = self.sheet.freestream
-        return with_wall[:len(targets)] + self.sheet.velocity(gamma, targets) + stream
+        return with_wall[:len(targets)] + self.sheet.velocity(gamma, targets) + stream, far
 
     def sheet_strength(self, blob_velocity, blobs, t) -> np.ndarray:
         """gamma per panel: the sheet that cancels the slip of `blobs` at time t."""
         self._pose(t)
-        return self._strength(self._flow(blob_velocity, blobs, self.sheet.quarter_points, t))
+        return self._strength(self._flow(blob_velocity, blobs, self.sheet.quarter_points, t)[0])
 
     def add_streamfunction(self, psi, points, blob_velocity, blobs, t):
         """psi plus the free stream's, the no-slip sheet's, the far wake's and the turning
@@ -317,11 +340,13 @@ class Bodies(NoBodies):
     #: the times `scales` follows a motion over (`of_scene` sets the scene's)
     sample_times = (0.0,)
 
-    def shed(self, blobs, blob_velocity, dt, t, step):
+    def shed(self, blobs, blob_velocity, dt, t, step, far_moved=None):
         """The wall flux of the step: the sheet that cancels the slip of the remeshed blobs
-        leaves the wall onto the fluid nodes; the wake cut removes the far blobs; the force
-        is minus the rate of change of the impulse (rho = 1) over the step, with the
-        moving bodies' own terms (`forces`)."""
+        leaves the wall onto the fluid nodes; the wake cut removes the far blobs (the far
+        wake's impulse moved on by `far_moved`, the stages' share, or from the blobs at
+        the step's end where None: `WakeCut.apply`); the force is minus the rate of
+        change of the impulse (rho = 1) over the step, with the moving bodies' own terms
+        (`forces`)."""
         with self.timers("walls"):
             self._pose(t)
             w = self.wall
@@ -330,7 +355,8 @@ class Bodies(NoBodies):
             positions, circulation = w.shed(blobs.positions, blobs.circulation, gamma)
             total = np.zeros(6)
             if self.cut is not None:
-                positions, circulation = self.cut.apply(positions, circulation, dt, t)
+                positions, circulation = self.cut.apply(positions, circulation, dt, t,
+                                                        far_moved)
                 total[:2] = self.cut.impulse
             blobs = self._lattice_blobs(positions, circulation)
             self.shed_rates = np.array([s.rotation_rate for s in self.states])

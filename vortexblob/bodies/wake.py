@@ -44,7 +44,7 @@ class WakeCut:
         self.far_keys = np.zeros((0, 2), np.int64)
         self.far_circulation = np.zeros(0)
 
-    def apply(self, positions, circulation, dt, t):
+    def apply(self, positions, circulation, dt, t, moved=None):
         """(positions, circulation) of the blobs that stay, after the removed ones of the
         earlier steps moved on by dt; the ones removed now join the far wake as it stands
         at time t. The far wake's impulse moves on with the velocity at its nodes of the
@@ -54,12 +54,18 @@ class WakeCut:
         takes the force Gamma z x (U - u), which the impulse of nodes moving at U would
         count as the bodies'). The blobs' velocity at the nodes is taken with the nodes'
         core, the kernel the nodes act on the blobs with, so that the pair terms of
-        sum Gamma u over blobs and nodes cancel; the nodes' own velocity adds nothing."""
+        sum Gamma u over blobs and nodes cancel; the nodes' own velocity adds nothing.
+
+        `moved`: that change of the far wake's impulse over the step as the run's stages
+        integrated it (`impulse_rate` at each stage's blobs, by the integrator's own rule);
+        None: dt times the rate at `positions` and time t, the blobs at the step's end."""
         u = self.stream
         if len(self.far_circulation):
-            w = self._flow_at_nodes(positions, circulation, t)
-            far = self.far_circulation
-            self.impulse += dt * np.array([far @ w[:, 1], -(far @ w[:, 0])])
+            if moved is None:
+                w = self._flow_at_nodes(positions, circulation, t)
+                far = self.far_circulation
+                moved = dt * np.array([far @ w[:, 1], -(far @ w[:, 0])])
+            self.impulse += moved
         else:
             self.impulse += self.circulation * dt * np.array([u[1], -u[0]])
         far = positions @ self.direction > self.limit
@@ -86,6 +92,14 @@ class WakeCut:
             keys.append(base + np.array([di, dj]))
             values.append(circulation * w)
         self.far_keys, self.far_circulation = sum_by_key(np.vstack(keys), np.concatenate(values))
+
+    def impulse_rate(self, circulation, far_velocity) -> np.ndarray:
+        """d/dt of the far wake's impulse, z x sum_n Gamma_n (U + u_blobs(x_n)), from
+        `far_velocity`, the far wake's velocity (`velocity`) at the blobs of `circulation`:
+        the kernel being odd and the blobs taken with the nodes' core,
+        sum_n Gamma_n u_blobs(x_n) = -sum_b Omega_b u_far(x_b), a sum the step has."""
+        s = self.far_circulation.sum() * self.stream - circulation @ far_velocity
+        return np.array([s[1], -s[0]])
 
     def _flow_at_nodes(self, positions, circulation, t):
         """(F, 2) velocity of the free stream and the blobs at the far wake's nodes, the

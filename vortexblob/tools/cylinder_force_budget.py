@@ -72,9 +72,9 @@ def instrument(sim, record):
         remesh_blobs()
         record["remesh"].append(moment(sim.blobs.positions, sim.blobs.circulation) - before)
 
-    def apply(positions, circulation, dt, t):
+    def apply(positions, circulation, dt, t, moved=None):
         before = moment(positions, circulation) + cut.impulse[0]
-        p, c = cut_apply(positions, circulation, dt, t)
+        p, c = cut_apply(positions, circulation, dt, t, moved)
         record["wake cut"].append(moment(p, c) + cut.impulse[0] - before)
         return p, c
 
