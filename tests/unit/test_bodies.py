@@ -269,6 +269,40 @@ def test_blobs_inside_are_put_back_with_their_circulation():
     assert c.sum() == pytest.approx(g.sum(), abs=1e-14 * np.abs(g).sum())
 
 
+@pytest.mark.parametrize("shape", [bodies.naca4("0012", 1.0, 10.0, spacing=0.01),
+                                   bodies.circle(radius=0.5, center=(0.013, -0.007),
+                                                 spacing=0.02)])
+def test_a_wall_at_rest_keeps_the_nodes_nearest_panels_as_the_search_finds_them(shape):
+    """Lattice nodes near the body (asked twice, in two orders, some twice in one call),
+    nodes outside the kept box and points off the nodes: the kept answers are the
+    search's to the last bit, and a node is searched once."""
+    h = 0.02
+    wall = bodies.Wall([shape], h, 0.002, 0.01)
+    rng = np.random.default_rng(5)
+    lo, hi = shape.nodes.min(axis=0), shape.nodes.max(axis=0)
+    near = np.rint(rng.uniform(lo - 0.2, hi + 0.2, (4000, 2)) / h) * h
+    away = np.rint(rng.uniform(hi + 1.0, hi + 2.0, (50, 2)) / h) * h   # past the box
+    off = rng.uniform(lo - 0.2, hi + 0.2, (500, 2))
+    points = np.vstack((near, near[:300], away, off))
+    searched = []
+
+    def search(q):
+        searched.append(len(q))
+        return wall._nearest(q)
+
+    assert wall.at_rest
+    first = wall.nearest(points)
+    table = wall._node_nearest
+    again = table.lookup(points[::-1], search)
+    exact = wall._nearest(points)
+    for got in (first, tuple(a[::-1] for a in again)):
+        assert np.array_equal(got[0], exact[0]) and np.array_equal(got[1], exact[1])
+    assert searched == [len(away) + len(off)]          # the nodes in the box: kept
+    assert (table.index >= 0).sum() == len(np.unique(near, axis=0))
+    wall.moved([shape])
+    assert wall._node_nearest is None
+
+
 @pytest.mark.parametrize("shape, h", [(bodies.circle(radius=0.5, spacing=0.02), 0.02),
                                       (bodies.naca4("0012", 1.0, 10.0, spacing=0.01), 0.01)])
 def test_nodes_remeshed_inside_hand_over_their_circulation_and_impulse(shape, h):

@@ -131,6 +131,7 @@ class Bodies(NoBodies):
         self.core_radius = discretization.core_radius
         self.wall = Wall(self.shapes, self.spacing, viscosity, dt)
         self.wall.keep_flux_moments = self.moving
+        self.wall.at_rest = not self.moving
         self.sheet = Sheet(self.shapes, stream)
         self.viscosity = float(viscosity)
         self.images = self.wall if wall_images else None

@@ -37,6 +37,45 @@ def nearest_panels(x, y, ax, ay, tx, ty, length, index, depth):
 
 
 
+class NodeNearest:
+    """The nearest panel and the signed distance of the lattice nodes x = h (i, j) in the
+    bodies' boxes widened by `margin` spacings, each found when first asked and kept. A
+    point is taken for a node only where it is h (i, j) to the last bit, so that what is
+    kept is what the search gives for it; other points are searched every time."""
+
+    def __init__(self, shapes, spacing, margin):
+        self.spacing = float(spacing)
+        lo = np.min([b.nodes.min(axis=0) for b in shapes], axis=0)
+        hi = np.max([b.nodes.max(axis=0) for b in shapes], axis=0)
+        self.lo = np.floor(lo / spacing).astype(np.int64) - margin
+        self.shape = tuple(int(s) for s in np.ceil(hi / spacing).astype(np.int64) + margin
+                           - self.lo + 1)
+        self.index = np.full(self.shape, -1, np.int64)
+        self.depth = np.zeros(self.shape)
+
+    def lookup(self, points, search):
+        """(index, depth) at `points` by `search(points)` (`Wall._nearest`), kept for
+        the nodes."""
+        h = self.spacing
+        key = np.rint(points / h)
+        k = key.astype(np.int64) - self.lo
+        node = np.all(key * h == points, axis=1) & np.all((k >= 0) & (k < self.shape), axis=1)
+        index = np.empty(len(points), np.int64)
+        depth = np.empty(len(points))
+        far = ~node
+        if far.any():
+            index[far], depth[far] = search(points[far])
+        if node.any():
+            a, b = k[node, 0], k[node, 1]
+            new = self.index[a, b] < 0
+            if new.any():
+                found, d = search(points[node][new])
+                self.index[a[new], b[new]] = found
+                self.depth[a[new], b[new]] = d
+            index[node], depth[node] = self.index[a, b], self.depth[a, b]
+        return index, depth
+
+
 #: The 3 x 3 block of lattice offsets an interior node's circulation is handed over to,
 #: and the index of its centre.
 BLOCK = np.array([(i, j) for i in (-1, 0, 1) for j in (-1, 0, 1)], float)
@@ -48,6 +87,13 @@ class Wall:
     out, the mirror images of the zero-flux condition, lattice nodes inside moved out, the
     wall vorticity, and the wall flux of a step onto the lattice nodes."""
 
+    #: Whether the walls stay where they are (the bodies' component clears it for moving
+    #: bodies): the nearest panel of a lattice node is then found once and kept
+    #: (`nearest`).
+    at_rest = True
+    #: The kept nearest panels cover the bodies' boxes widened by this many spacings.
+    NODE_MARGIN = 16
+
     def __init__(self, shapes, spacing, viscosity, dt):
         self.shapes = list(shapes)
         self.panels = Panels.of(self.shapes)
@@ -55,12 +101,15 @@ class Wall:
         self.viscosity = float(viscosity)
         self.dt = float(dt)
         self._flux_weights = None
+        self._node_nearest = None
 
     def moved(self, shapes):
-        """The walls at the bodies' new poses (the flux weights found again when asked)."""
+        """The walls at the bodies' new poses (the flux weights and the nodes' nearest
+        panels found again when asked)."""
         self.shapes = list(shapes)
         self.panels = Panels.of(self.shapes)
         self._flux_weights = None
+        self._node_nearest = None
 
     # ---- keeping blobs outside ---------------------------------------------------
 
@@ -72,7 +121,17 @@ class Wall:
         return mask
 
     def nearest(self, points):
-        """(index of the nearest panel, signed distance to its line, negative inside)."""
+        """(index of the nearest panel, signed distance to its line, negative inside). For
+        walls at rest, the answer at a lattice node h (i, j) near a body is kept the first
+        time it is asked (`NodeNearest`): the same numbers, found once."""
+        points = np.asarray(points, float).reshape(-1, 2)
+        if not self.at_rest or len(points) == 0:
+            return self._nearest(points)
+        if self._node_nearest is None:
+            self._node_nearest = NodeNearest(self.shapes, self.spacing, self.NODE_MARGIN)
+        return self._node_nearest.lookup(points, self._nearest)
+
+    def _nearest(self, points):
         p = self.panels
         index = np.empty(len(points), np.int64)
         depth = np.empty(len(points))
