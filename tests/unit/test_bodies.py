@@ -528,6 +528,34 @@ def test_far_wake_and_blob_pair_terms_cancel():
     assert np.abs(other).max() > 1e-3 * np.abs(one_side).max()  # measured 0.069
 
 
+@pytest.mark.parametrize("tolerance", [1e-4, 1e-8])
+def test_the_far_wake_velocity_on_its_lattice_is_the_direct_sum_to_the_tolerance(tolerance):
+    """At more than MESH_TARGETS targets the far wake's velocity is its nodes' lattice's
+    (the nodes moved on by U t, the targets taken back): against the direct sum at blobs
+    spread over the wake cut's upstream side and in among the nodes, within the tolerance
+    of the largest velocity; at fewer it is the direct sum itself."""
+    from vortexblob.bodies import wake
+
+    walls = bodies.Wall([bodies.circle(spacing=0.05)], 0.05, 0.01, 0.05)
+    cut = bodies.WakeCut(walls.shapes, (1.0, 0.0), 2.0, 0.4, 0.4, tolerance)
+    rng = np.random.default_rng(11)
+    t = 2.37
+    cut.apply(rng.uniform((3.5, -3.0), (30.0, 3.0), (20_000, 2)), rng.normal(size=20_000),
+              0.05, t)
+    assert len(cut.far_circulation) > 700  # measured 1,172 nodes
+    targets = np.vstack((rng.uniform((-2.0, -2.5), (4.0, 2.5), (40_000, 2)),
+                         rng.uniform((3.0, -1.5), (12.0, 1.5), (20_000, 2))))
+    assert len(targets) > wake.MESH_TARGETS
+    nodes = cut.far_positions(t)
+    exact = biot_savart.velocity(nodes, cut.far_circulation, cut.core, targets, method="direct")
+    got = cut.velocity(targets, t)
+    error = np.abs(got - exact).max() / np.abs(exact).max()
+    assert 0.0 < error < tolerance  # measured 2.7e-5 and 7.6e-9: not the direct sum
+    few = targets[:wake.MESH_TARGETS]
+    assert np.array_equal(cut.velocity(few, t), biot_savart.velocity(
+        nodes, cut.far_circulation, cut.core, few, method="direct"))
+
+
 def test_far_wake_restored_onto_another_lattice_keeps_its_circulation_and_impulse():
     """A continuation at another spacing gathers the far wake onto its own lattice: the sum
     and the first moments (the impulse) stay to round-off; at the same spacing the nodes

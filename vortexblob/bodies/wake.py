@@ -12,6 +12,14 @@ from .walls import sum_by_key
 #: The far wake's lattice spacing in blob spacings (`flow.far_wake = "kept"`).
 FAR_WAKE_SPACINGS = 8
 
+#: The far wake's velocity at up to this many targets (the walls' quarter points) by the
+#: direct sum, at more by its nodes' own lattice (`WakeCut.velocity`): measured by `python
+#: -m verification.measurements.far_wake_velocity` (2 cores), at tolerance 1e-4 the
+#: lattice the fastest of the three at every node count (500 to 8,000) from 5,000 targets
+#: on, its time 0.06 to 0.89 of the direct sum's, and at 2,000 targets 0.22 to 1.10 (at
+#: 1e-8 0.15 to 1.48, and 0.36 to 1.78).
+MESH_TARGETS = 2000
+
 
 class WakeCut:
     """The far-wake cut (`flow.wake_length`): blobs farther downstream than `length` past
@@ -117,14 +125,27 @@ class WakeCut:
         return self.far_keys * self.cell + self.stream * t
 
     def velocity(self, targets, t) -> np.ndarray:
-        """(M, 2) velocity of the far wake at `targets` at time t (zeros without one)."""
-        from .. import biot_savart
+        """(M, 2) velocity of the far wake at `targets` at time t (zeros without one): the
+        direct sum at few targets (`MESH_TARGETS`), else the nodes' own lattice,
+        on which they are blobs of one core: `biot_savart.velocity(method="mesh")` of the
+        nodes at cell (i, j) at the targets taken back by U t, to `tolerance`."""
+        from .. import biot_savart, mesh
 
         targets = np.asarray(targets, float)
         if len(self.far_circulation) == 0:
             return np.zeros_like(targets)
-        return biot_savart.velocity(self.far_positions(t), self.far_circulation, self.core, targets,
-                                    tolerance=self.tolerance)
+        method = "direct"
+        if len(targets) > MESH_TARGETS and \
+                self.tolerance >= biot_savart.MESH_TOLERANCE:
+            nodes = self.far_keys * self.cell
+            back = targets - self.stream * t
+            if mesh.lattice_nodes(np.vstack((nodes, back)), self.cell) <= mesh.MAX_NODES:
+                return biot_savart.velocity(nodes, self.far_circulation, self.core, back,
+                                            method="mesh", tolerance=self.tolerance,
+                                            spacing=self.cell)
+            method = "auto"  # a lattice too large for the targets' spread: the FMM
+        return biot_savart.velocity(self.far_positions(t), self.far_circulation, self.core,
+                                    targets, method=method, tolerance=self.tolerance)
 
     def streamfunction(self, targets, t) -> np.ndarray:
         """(M,) psi of the far wake at `targets` at time t, the stream function of
