@@ -128,10 +128,11 @@ runs/cylinder_re40 runs/re40_h035 --set time.end={b['length_T']:g} --set discret
 --set time.dt={b['dt']:g} --set output.every=20`, read with `--last 1`); its drags {'had stopped moving' if settled else 'still moved'}
 (drift {b['drift'][0]:+.4f} and {b['drift'][1]:+.4f} over the last time unit), its recirculation length went from
 {a['length']:.3f} to {b['length']:.3f} D ({spc(moved_b, 1)}) in {b['length_T'] - a['length_T']:.1f} time units. A steady wake sends
-vorticity through the cut all the time ({n(a['far_nodes'])} far-wake nodes at T = {a['length_T']:g}), and the far wake's
-velocity at the blobs is the FMM's at that node count (`biot_savart.TARGETS_CROSSOVER`: at
-`velocity.tolerance` 1e-4, once the far wake holds more than 1,500 nodes and the blobs are
-at least twice as many). `python -m verification.measurements.far_wake_velocity`
+vorticity through the cut all the time ({n(a['far_nodes'])} far-wake nodes at T = {a['length_T']:g}), and in these runs
+({at(f['h05'])}) the far wake's velocity at the blobs was the FMM's at that node count
+(`biot_savart.TARGETS_CROSSOVER`: at `velocity.tolerance` 1e-4, once the far wake held more
+than 1,500 nodes and the blobs were at least twice as many); since commit 260f6fa it is
+taken on the far wake's own lattice (`bodies.wake.MESH_TARGETS`). `python -m verification.measurements.far_wake_velocity`
 {at(f['far_wake_velocity'])} gives the direct sum's time over the FMM's, for {n(w['sources'][0])} to {n(w['sources'][1])} nodes at
 {' and '.join(n(t) for t in w['targets'])} blobs, {w['ratio'][0]:.2f} to {w['ratio'][1]:.2f}{verdict} (not measured in a cylinder run).
 
