@@ -4,4 +4,5 @@ prints its table.
     python -m verification.measurements.far_wake_velocity [--quick]
     python -m verification.measurements.panel_convergence
     python -m verification.measurements.pair_sum_timing [N]
+    python -m verification.measurements.pse_image_limit [--quick]
 """
