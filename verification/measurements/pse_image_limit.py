@@ -20,7 +20,8 @@ import numpy as np
 from verification import pagekit
 
 #: (case, its body at spacings h) the operator is measured on
-CASES = (("cylinder_re100", (0.05, 0.02)), ("naca0012_incidence", (0.01,)))
+CASES = (("cylinder_re100", (0.05, 0.02)), ("naca0012_incidence", (0.01,)),
+         ("hovering_ellipse_re75", (0.02,)))
 ITERATIONS = 300
 
 
