@@ -298,9 +298,28 @@ def test_a_wall_at_rest_keeps_the_nodes_nearest_panels_as_the_search_finds_them(
     for got in (first, tuple(a[::-1] for a in again)):
         assert np.array_equal(got[0], exact[0]) and np.array_equal(got[1], exact[1])
     assert searched == [len(away) + len(off)]          # the nodes in the box: kept
-    assert (table.index >= 0).sum() == len(np.unique(near, axis=0))
+    assert sum((kept >= 0).sum() for _, _, kept, _ in table.boxes) == len(np.unique(near, axis=0))
     wall.moved([shape])
     assert wall._node_nearest is None
+
+
+def test_bodies_far_apart_keep_their_nodes_in_a_box_each():
+    """Two circles 30 apart: the kept nodes are those of two boxes around them, not of
+    the box around both (about 40 times as many nodes here), and each node's answer is the
+    search over both bodies' panels."""
+    h = 0.05
+    shapes = [bodies.circle(spacing=h), bodies.circle(center=(30.0, 30.0), spacing=h)]
+    wall = bodies.Wall(shapes, h, 0.002, 0.01)
+    rng = np.random.default_rng(9)
+    near = np.vstack([np.rint(rng.uniform(c - 1.5, c + 1.5, (2000, 2)) / h) * h
+                      for c in (0.0, 30.0)])
+    first = wall.nearest(near)
+    exact = wall._nearest(near)
+    assert np.array_equal(first[0], exact[0]) and np.array_equal(first[1], exact[1])
+    kept = sum(np.prod(shape) for _, shape, _, _ in wall._node_nearest.boxes)
+    reach = 1.0 + wall.NODE_MARGIN * h
+    union = ((30.0 + 2 * reach) / h + 1) ** 2
+    assert kept < 0.05 * union  # measured 0.024 of it
 
 
 @pytest.mark.parametrize("shape, h", [(bodies.circle(radius=0.5, spacing=0.02), 0.02),

@@ -38,41 +38,48 @@ def nearest_panels(x, y, ax, ay, tx, ty, length, index, depth):
 
 
 class NodeNearest:
-    """The nearest panel and the signed distance of the lattice nodes x = h (i, j) in the
-    bodies' boxes widened by `margin` spacings, each found when first asked and kept. A
-    point is taken for a node only where it is h (i, j) to the last bit, so that what is
-    kept is what the search gives for it; other points are searched every time."""
+    """The nearest panel and the signed distance of the lattice nodes x = h (i, j) in each
+    body's box widened by `margin` spacings (one table a body, so that bodies far apart
+    keep no nodes between them), each found when first asked and kept. A point is taken
+    for a node only where it is h (i, j) to the last bit, so that what is kept is what the
+    search gives for it; other points are searched every time."""
 
     def __init__(self, shapes, spacing, margin):
         self.spacing = float(spacing)
-        lo = np.min([b.nodes.min(axis=0) for b in shapes], axis=0)
-        hi = np.max([b.nodes.max(axis=0) for b in shapes], axis=0)
-        self.lo = np.floor(lo / spacing).astype(np.int64) - margin
-        self.shape = tuple(int(s) for s in np.ceil(hi / spacing).astype(np.int64) + margin
-                           - self.lo + 1)
-        self.index = np.full(self.shape, -1, np.int64)
-        self.depth = np.zeros(self.shape)
+        self.boxes = []
+        for b in shapes:
+            lo = np.floor(b.nodes.min(axis=0) / spacing).astype(np.int64) - margin
+            hi = np.ceil(b.nodes.max(axis=0) / spacing).astype(np.int64) + margin
+            shape = tuple(int(n) for n in hi - lo + 1)
+            self.boxes.append((lo, shape, np.full(shape, -1, np.int64), np.zeros(shape)))
 
     def lookup(self, points, search):
         """(index, depth) at `points` by `search(points)` (`Wall._nearest`), kept for
-        the nodes."""
+        the nodes (in the first box that holds them)."""
         h = self.spacing
         key = np.rint(points / h)
-        k = key.astype(np.int64) - self.lo
-        node = np.all(key * h == points, axis=1) & np.all((k >= 0) & (k < self.shape), axis=1)
+        left = np.all(key * h == points, axis=1)  # the nodes not yet looked up
+        with np.errstate(invalid="ignore"):
+            key = key.astype(np.int64)
         index = np.empty(len(points), np.int64)
         depth = np.empty(len(points))
-        far = ~node
-        if far.any():
-            index[far], depth[far] = search(points[far])
-        if node.any():
+        searched = ~left
+        for lo, shape, kept_index, kept_depth in self.boxes:
+            k = key - lo
+            node = left & np.all((k >= 0) & (k < shape), axis=1)
+            if not node.any():
+                continue
             a, b = k[node, 0], k[node, 1]
-            new = self.index[a, b] < 0
+            new = kept_index[a, b] < 0
             if new.any():
                 found, d = search(points[node][new])
-                self.index[a[new], b[new]] = found
-                self.depth[a[new], b[new]] = d
-            index[node], depth[node] = self.index[a, b], self.depth[a, b]
+                kept_index[a[new], b[new]] = found
+                kept_depth[a[new], b[new]] = d
+            index[node], depth[node] = kept_index[a, b], kept_depth[a, b]
+            left &= ~node
+        searched |= left
+        if searched.any():
+            index[searched], depth[searched] = search(points[searched])
         return index, depth
 
 
