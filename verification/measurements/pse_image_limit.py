@@ -30,13 +30,13 @@ def simulation(case, spacing, images, stages):
     body, with random circulations."""
     from vortexblob import load_case
     from vortexblob.blobs import Blobs
+    from vortexblob.bodies import Bodies
     from vortexblob.simulation import Simulation
 
     scene = load_case(pagekit.CASES / f"{case}.toml", {
         "discretization.spacing": spacing, "diffusion.wall_images": images,
         "remesh.stages": stages})
-    probe = Simulation(scene)
-    wall = probe.bodies.wall
+    wall = Bodies.of_scene(scene).wall  # the walls at the start's pose
     lo = np.min([b.nodes.min(axis=0) for b in wall.shapes], axis=0) - 2.0
     hi = np.max([b.nodes.max(axis=0) for b in wall.shapes], axis=0) + 2.0
     i = np.arange(np.floor(lo[0] / spacing), np.ceil(hi[0] / spacing) + 1)
@@ -46,7 +46,7 @@ def simulation(case, spacing, images, stages):
     rng = np.random.default_rng(1)
     d = scene.discretization
     blobs = Blobs.on_lattice(nodes, rng.normal(size=len(nodes)), d.core_radius, spacing)
-    return Simulation(scene, blobs), scene
+    return Simulation(scene, blobs)
 
 
 def largest(sim, stages, iterations):
@@ -80,7 +80,7 @@ def measure(quick):
         for h in spacings[:1] if quick else spacings:
             for images in (False, True):
                 for stages in ("lattice", "particles"):
-                    sim, _ = simulation(case, h, images, stages)
+                    sim = simulation(case, h, images, stages)
                     lam, where = largest(sim, stages, 60 if quick else ITERATIONS)
                     limit = sim.scheme.limit(sim.integrator)
                     rows.append({"case": case, "spacing": h, "images": images, "stages": stages,

@@ -58,12 +58,12 @@ class NodeNearest:
         the nodes (in the first box that holds them)."""
         h = self.spacing
         key = np.rint(points / h)
-        left = np.all(key * h == points, axis=1)  # the nodes not yet looked up
+        node_like = np.all(key * h == points, axis=1)
         with np.errstate(invalid="ignore"):
             key = key.astype(np.int64)
         index = np.empty(len(points), np.int64)
         depth = np.empty(len(points))
-        searched = ~left
+        left = node_like.copy()  # the nodes no box has answered yet
         for lo, shape, kept_index, kept_depth in self.boxes:
             k = key - lo
             node = left & np.all((k >= 0) & (k < shape), axis=1)
@@ -77,7 +77,7 @@ class NodeNearest:
                 kept_depth[a[new], b[new]] = d
             index[node], depth[node] = kept_index[a, b], kept_depth[a, b]
             left &= ~node
-        searched |= left
+        searched = left | ~node_like
         if searched.any():
             index[searched], depth[searched] = search(points[searched])
         return index, depth
